@@ -1,0 +1,92 @@
+use crate::{
+    config::check_vector,
+    dynamics::{write_public6, ExternalForces, RootMotion},
+    kinematics::{base_twist, update_placements},
+    Data, Model, Result,
+};
+
+/// Recursive Newton–Euler inverse dynamics (PHYSICS.md §8.2): the generalized force
+/// `tau = H v̇ + b − Σ J_iᵀ f_i^ext` (public layout) that produces acceleration `a` at state
+/// `(q, v)`, with the reference frame moving as `root` relative to inertial space.
+/// Result in `data.tau` (first nv entries, returned).
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    root: &RootMotion,
+    fext: Option<&ExternalForces>,
+) -> Result<&'d [f64]> {
+    check_vector("a", a, model.nv())?;
+    rnea_impl(model, data, q, v, Some(a), root, fext)
+}
+
+/// Bias forces `b(q, v) = rnea(q, v, 0)` (PHYSICS.md §8.1): Coriolis and centrifugal terms of
+/// the chain plus all fictitious terms of the root motion. In `data.tau` (returned).
+pub fn bias_forces<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    root: &RootMotion,
+) -> Result<&'d [f64]> {
+    rnea_impl(model, data, q, v, None, root, None)
+}
+
+fn rnea_impl<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: Option<&[f64]>,
+    root: &RootMotion,
+    fext: Option<&ExternalForces>,
+) -> Result<&'d [f64]> {
+    let base = update_placements(model, data, q)?;
+    check_vector("v", v, model.nv())?;
+    root.check()?;
+    if let Some(f) = fext {
+        f.check(model)?;
+    }
+    let bodies = model.bodies();
+    let nub = base_twist(v);
+    let v0 = base.act_inv_motion(&root.velocity) + nub;
+    let mut a0 = base.act_inv_motion(&root.acceleration) + v0.cross_motion(&nub);
+    if let Some(a) = a {
+        a0 += base_twist(a);
+    }
+    data.velocities[0] = v0;
+    data.accelerations[0] = a0;
+    let inertia0 = &bodies[0].inertia;
+    data.forces[0] = inertia0.mul_motion(&a0) + v0.cross_force(&inertia0.mul_motion(&v0));
+    for (k, joint) in model.joints().iter().enumerate() {
+        let i = k + 1;
+        let x = &data.joint_placements[i];
+        let vj = joint.motion(v[6 + k]);
+        let vi = x.act_inv_motion(&data.velocities[joint.parent]) + vj;
+        let mut ai = x.act_inv_motion(&data.accelerations[joint.parent]) + vi.cross_motion(&vj);
+        if let Some(a) = a {
+            ai += joint.motion(a[6 + k]);
+        }
+        let inertia = &bodies[i].inertia;
+        data.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        data.velocities[i] = vi;
+        data.accelerations[i] = ai;
+    }
+    if let Some(f) = fext {
+        for i in 0..model.n_bodies() {
+            data.forces[i] -= f.forces[i];
+        }
+    }
+    for (k, joint) in model.joints().iter().enumerate().rev() {
+        let i = k + 1;
+        let fi = data.forces[i];
+        data.tau[6 + k] = joint.project_force(&fi);
+        let to_parent = data.joint_placements[i].act_force(&fi);
+        data.forces[joint.parent] += to_parent;
+    }
+    let f0 = data.forces[0];
+    write_public6(&mut data.tau.as_mut_slice()[..6], &f0.angular, &f0.linear);
+    Ok(&data.tau.as_slice()[..model.nv()])
+}

@@ -1,0 +1,124 @@
+//! The one error type of cfsr-core: every fallible call returns `Result<T, Error>`.
+
+use core::fmt;
+
+use crate::Name;
+
+/// What went wrong, precisely enough to name the offending input. Field names say what they
+/// hold (`what`: the argument, `index`: the entry, `body`/`joint`/`name`: the culprit).
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Error {
+    /// A vector argument has the wrong length (`what` names it: "q", "v", "tau", ...).
+    WrongLength { what: &'static str, expected: usize, got: usize },
+    /// An argument holds NaN or ±Inf at `index`.
+    NonFinite { what: &'static str, index: usize },
+    /// The base quaternion of `q` is farther than [`crate::QUATERNION_NORM_TOLERANCE`] from unit
+    /// norm.
+    QuaternionNotUnit { norm: f64 },
+    /// The `(cos θ, sin θ)` pair of a continuous joint in `q` is far from unit norm.
+    ContinuousJointNotUnit { joint: Name, norm: f64 },
+    /// The model would exceed a compile-time capacity (`what`: "bodies", "frames").
+    CapacityExceeded { what: &'static str, max: usize },
+    /// A body's mass is not a finite positive number.
+    InvalidMass { body: Name, mass: f64 },
+    /// A body's rotational inertia is not physical.
+    InvalidInertia { body: Name, defect: InertiaDefect },
+    /// A joint axis is zero or not finite.
+    InvalidAxis { joint: Name },
+    /// A joint's limits are inconsistent (`lower > upper`, negative velocity/effort limit or
+    /// damping).
+    InvalidLimits { joint: Name },
+    /// A placement (origin or rotation) holds NaN/Inf or a rotation is not orthonormal.
+    InvalidPlacement { name: Name },
+    /// A body index does not exist in the model.
+    UnknownBody { index: usize },
+    /// A frame index does not exist in the model.
+    UnknownFrame { index: usize },
+    /// No frame, body or joint has this name.
+    UnknownName { name: Name },
+    /// Two bodies, joints or frames share a name.
+    DuplicateName { name: Name },
+    /// A name is longer than [`crate::NAME_CAPACITY`] bytes.
+    NameTooLong { len: usize },
+    /// A matrix that must be positive definite is not (numerically): `what` names it.
+    NotPositiveDefinite { what: &'static str },
+}
+
+/// Why a rotational inertia was rejected (PHYSICS.md §3 validation on load).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InertiaDefect {
+    /// An entry is NaN or ±Inf.
+    NonFinite,
+    /// The matrix is not symmetric.
+    NotSymmetric,
+    /// A principal moment is zero or negative.
+    NotPositiveDefinite,
+    /// The principal moments violate `I1 + I2 >= I3`.
+    TriangleInequality,
+}
+
+impl fmt::Display for InertiaDefect {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            InertiaDefect::NonFinite => "has a non-finite entry",
+            InertiaDefect::NotSymmetric => "is not symmetric",
+            InertiaDefect::NotPositiveDefinite => "is not positive definite",
+            InertiaDefect::TriangleInequality => {
+                "violates the triangle inequality of principal moments (I1 + I2 >= I3)"
+            }
+        })
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::WrongLength { what, expected, got } => {
+                write!(f, "`{what}` has length {got}, expected {expected}")
+            }
+            Error::NonFinite { what, index } => write!(f, "`{what}[{index}]` is not finite"),
+            Error::QuaternionNotUnit { norm } => write!(
+                f,
+                "base quaternion q[3..7] has norm {norm}, expected 1 within {}",
+                crate::QUATERNION_NORM_TOLERANCE
+            ),
+            Error::ContinuousJointNotUnit { joint, norm } => write!(
+                f,
+                "(cos, sin) entries of continuous joint `{joint}` in q have norm {norm}, expected 1 within {}",
+                crate::QUATERNION_NORM_TOLERANCE
+            ),
+            Error::CapacityExceeded { what, max } => {
+                write!(f, "too many {what}: cfsr-core holds at most {max}")
+            }
+            Error::InvalidMass { body, mass } => {
+                write!(f, "body `{body}` has mass {mass} kg; a moving body needs a finite mass > 0")
+            }
+            Error::InvalidInertia { body, defect } => {
+                write!(f, "inertia of body `{body}` {defect}")
+            }
+            Error::InvalidAxis { joint } => write!(f, "joint `{joint}` has a zero or non-finite axis"),
+            Error::InvalidLimits { joint } => write!(
+                f,
+                "joint `{joint}` has inconsistent limits (lower > upper, or a negative velocity, effort or damping)"
+            ),
+            Error::InvalidPlacement { name } => {
+                write!(f, "placement of `{name}` is not finite or its rotation is not orthonormal")
+            }
+            Error::UnknownBody { index } => write!(f, "no body with index {index}"),
+            Error::UnknownFrame { index } => write!(f, "no frame with index {index}"),
+            Error::UnknownName { name } => write!(f, "no frame, body or joint named `{name}`"),
+            Error::DuplicateName { name } => write!(f, "name `{name}` is used twice"),
+            Error::NameTooLong { len } => {
+                write!(f, "name of {len} bytes is longer than the {} bytes cfsr-core stores", crate::NAME_CAPACITY)
+            }
+            Error::NotPositiveDefinite { what } => write!(f, "{what} is not positive definite"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for Error {}
+
+/// Result with the cfsr-core [`Error`].
+pub type Result<T> = core::result::Result<T, Error>;

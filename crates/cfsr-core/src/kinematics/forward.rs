@@ -1,0 +1,57 @@
+use nalgebra::Vector3;
+
+use crate::{
+    config::{base_placement, check_vector},
+    spatial::{Motion, Se3},
+    Data, Model, Result,
+};
+
+/// Base twist of the public `v` as a Featherstone motion `[ω; v]` (base coordinates).
+#[inline]
+pub(crate) fn base_twist(v: &[f64]) -> Motion {
+    Motion::new(Vector3::new(v[3], v[4], v[5]), Vector3::new(v[0], v[1], v[2]))
+}
+
+/// Validates `q` and fills `data.joint_placements` and `data.placements` (PHYSICS.md §6.1).
+/// Returns the base placement.
+pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
+    let base = base_placement(model, q)?;
+    data.joint_placements[0] = base;
+    data.placements[0] = base;
+    for (k, joint) in model.joints().iter().enumerate() {
+        let i = k + 1;
+        let local = joint.child_placement(model.joint_q(k, q));
+        data.joint_placements[i] = local;
+        data.placements[i] = data.placements[joint.parent] * local;
+    }
+    Ok(base)
+}
+
+/// Forward kinematics (PHYSICS.md §6.1): placements of every body and frame relative to the
+/// reference frame, in `data.placements` and `data.frame_placements`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    update_placements(model, data, q)?;
+    for (f, frame) in model.frames().iter().enumerate() {
+        data.frame_placements[f] = data.placements[frame.body] * frame.placement;
+    }
+    Ok(())
+}
+
+/// Forward kinematics with velocities: also the twist of every body relative to the
+/// reference frame (`data.velocities`, body coordinates) and the drift acceleration `J̇ v` of
+/// every body (`data.accelerations`: spatial acceleration at zero `v̇`, body coordinates).
+pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
+    forward_kinematics(model, data, q)?;
+    check_vector("v", v, model.nv())?;
+    data.velocities[0] = base_twist(v);
+    data.accelerations[0] = Motion::zero();
+    for (k, joint) in model.joints().iter().enumerate() {
+        let i = k + 1;
+        let x = &data.joint_placements[i];
+        let vj = joint.motion(v[6 + k]);
+        let vi = x.act_inv_motion(&data.velocities[joint.parent]) + vj;
+        data.accelerations[i] = x.act_inv_motion(&data.accelerations[joint.parent]) + vi.cross_motion(&vj);
+        data.velocities[i] = vi;
+    }
+    Ok(())
+}

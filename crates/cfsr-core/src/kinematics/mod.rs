@@ -1,0 +1,19 @@
+//! Kinematics (PHYSICS.md §6–7): placements, velocities, Jacobians, centre of mass, and the
+//! paper's Euler-rate Jacobians.
+
+pub(crate) mod com;
+mod euler;
+mod forward;
+mod frame;
+mod jacobian;
+
+pub use com::{center_of_mass, com_jacobian};
+pub use euler::{
+    base_rate_jacobian, euler_rate_to_body_rate, euler_rate_to_reference_rate, euler_zyx_from_rotation,
+    rotation_from_euler_zyx, BaseRates,
+};
+pub use forward::{forward_kinematics, forward_kinematics_velocity};
+pub use frame::{frame_acceleration_drift, frame_velocity};
+pub use jacobian::{body_com_jacobian, compute_jacobian_columns, frame_jacobian, ReferenceFrame};
+
+pub(crate) use forward::{base_twist, update_placements};

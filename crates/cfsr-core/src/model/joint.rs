@@ -1,0 +1,125 @@
+use nalgebra::{Matrix3, Vector3};
+
+use crate::spatial::{skew, Force, Motion, Se3};
+
+/// Kind of a one-degree-of-freedom joint (URDF `revolute`, `continuous`, `prismatic`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the axis (rad), bounded by its limits.
+    Revolute,
+    /// Unbounded rotation about the axis, stored in `q` as `(cos θ, sin θ)` (Pinocchio's
+    /// `RevoluteUnbounded` layout): two configuration entries, one velocity entry.
+    Continuous,
+    /// Translation along the axis (m).
+    Prismatic,
+}
+
+/// Joint limits in joint units (rad or m; rad/s or m/s; N m or N). Unbounded positions are
+/// ±∞; absent velocity/effort limits are +∞.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimits {
+    /// Lower position limit.
+    pub lower: f64,
+    /// Upper position limit.
+    pub upper: f64,
+    /// Velocity limit (magnitude).
+    pub velocity: f64,
+    /// Effort limit (magnitude).
+    pub effort: f64,
+}
+
+impl JointLimits {
+    /// No limits at all.
+    pub const UNBOUNDED: JointLimits =
+        JointLimits { lower: f64::NEG_INFINITY, upper: f64::INFINITY, velocity: f64::INFINITY, effort: f64::INFINITY };
+}
+
+/// A joint connecting a parent body to its child body (PHYSICS.md §3, §5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint {
+    /// Joint kind.
+    pub kind: JointKind,
+    /// Parent body index (always smaller than the child's).
+    pub parent: usize,
+    /// Joint frame at zero position, relative to the parent body frame (URDF `<origin>`:
+    /// rotation `R^J = Rz(y) Ry(p) Rx(r)`, translation `p_k`).
+    pub placement: Se3,
+    /// Unit axis in the joint frame (URDF `<axis>`), positive by the right-hand rule.
+    pub axis: Vector3<f64>,
+    /// Position, velocity and effort limits.
+    pub limits: JointLimits,
+    /// Viscous damping coefficient (N m s/rad or N s/m), reported for controllers; the rigid
+    /// body algorithms do not apply it.
+    pub damping: f64,
+}
+
+impl Joint {
+    /// Number of configuration entries: 2 for a continuous joint, 1 otherwise.
+    #[inline]
+    pub fn nq(&self) -> usize {
+        if self.kind == JointKind::Continuous {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// Placement of the child body relative to the parent body for the joint's configuration
+    /// entries `q` (`[θ]`, `[cos θ, sin θ]` or `[x]`, length [`Joint::nq`]):
+    /// `placement * Rot(axis, θ)` or `placement * Trans(axis x)`.
+    #[inline]
+    pub fn child_placement(&self, q: &[f64]) -> Se3 {
+        let rotate = |c: f64, s: f64| Se3 {
+            rotation: self.placement.rotation * axis_rotation_cs(&self.axis, c, s),
+            translation: self.placement.translation,
+        };
+        match self.kind {
+            JointKind::Revolute => rotate(libm::cos(q[0]), libm::sin(q[0])),
+            JointKind::Continuous => rotate(q[0], q[1]),
+            JointKind::Prismatic => Se3 {
+                rotation: self.placement.rotation,
+                translation: self.placement.translation + self.placement.rotation * (self.axis * q[0]),
+            },
+        }
+    }
+
+    /// Motion subspace `S` in child-body coordinates: `[a; 0]` (revolute) or `[0; a]` (prismatic).
+    #[inline]
+    pub fn motion_subspace(&self) -> Motion {
+        match self.kind {
+            JointKind::Revolute | JointKind::Continuous => Motion::new(self.axis, Vector3::zeros()),
+            JointKind::Prismatic => Motion::new(Vector3::zeros(), self.axis),
+        }
+    }
+
+    /// `Sᵀ f`: the generalized force this joint feels from the spatial force `f` (child coords).
+    #[inline]
+    pub fn project_force(&self, f: &Force) -> f64 {
+        match self.kind {
+            JointKind::Revolute | JointKind::Continuous => self.axis.dot(&f.angular),
+            JointKind::Prismatic => self.axis.dot(&f.linear),
+        }
+    }
+
+    /// `S qd`: the joint's own twist contribution (child coords).
+    #[inline]
+    pub fn motion(&self, qd: f64) -> Motion {
+        match self.kind {
+            JointKind::Revolute | JointKind::Continuous => Motion::new(self.axis * qd, Vector3::zeros()),
+            JointKind::Prismatic => Motion::new(Vector3::zeros(), self.axis * qd),
+        }
+    }
+
+    /// Whether the joint position is bounded by limits (revolute and prismatic joints).
+    pub fn is_bounded(&self) -> bool {
+        self.kind != JointKind::Continuous
+    }
+}
+
+/// Rodrigues' rotation `Rot(a, θ) = E3 + sin θ [a]× + (1 − cos θ) [a]×²` (PHYSICS.md §3),
+/// from `c = cos θ`, `s = sin θ`.
+#[inline]
+pub fn axis_rotation_cs(axis: &Vector3<f64>, c: f64, s: f64) -> Matrix3<f64> {
+    let ax = skew(axis);
+    Matrix3::identity() + ax * s + ax * ax * (1.0 - c)
+}

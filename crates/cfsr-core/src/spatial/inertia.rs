@@ -1,0 +1,192 @@
+use core::ops::{Add, AddAssign};
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+use super::{skew, Force, Motion, Se3};
+
+/// Spatial inertia of a rigid body about the origin of the frame its components are taken in
+/// (PHYSICS.md §5): `I_sp = [[I_O, [h]×], [[h]×ᵀ, m E3]]` with `h = m c` (kg m) and `I_O` the
+/// rotational inertia about the origin (kg m²).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpatialInertia {
+    /// Mass m (kg).
+    pub mass: f64,
+    /// First moment `h = m c` (kg m), c the centre of mass.
+    pub first_moment: Vector3<f64>,
+    /// Rotational inertia about the frame origin (kg m²), symmetric.
+    pub inertia_origin: Matrix3<f64>,
+}
+
+impl Default for SpatialInertia {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl SpatialInertia {
+    /// The inertia of nothing.
+    pub fn zero() -> Self {
+        Self { mass: 0.0, first_moment: Vector3::zeros(), inertia_origin: Matrix3::zeros() }
+    }
+
+    /// From mass (kg), centre of mass `c` (m) and the inertia about the CoM (kg m²), all in the
+    /// body frame: `I_O = I_c - m [c]×²`.
+    pub fn from_mass_com_inertia(mass: f64, com: &Vector3<f64>, inertia_com: &Matrix3<f64>) -> Self {
+        let cx = skew(com);
+        Self { mass, first_moment: com * mass, inertia_origin: inertia_com - cx * cx * mass }
+    }
+
+    /// Centre of mass (m); the origin for a massless body.
+    pub fn com(&self) -> Vector3<f64> {
+        if self.mass > 0.0 {
+            self.first_moment / self.mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// Rotational inertia about the centre of mass (kg m²).
+    pub fn inertia_com(&self) -> Matrix3<f64> {
+        if self.mass > 0.0 {
+            let hx = skew(&self.first_moment);
+            self.inertia_origin + hx * hx / self.mass
+        } else {
+            self.inertia_origin
+        }
+    }
+
+    /// `I_sp * m`: the momentum of a body moving with twist `m`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            angular: self.inertia_origin * m.angular + self.first_moment.cross(&m.linear),
+            linear: m.linear * self.mass - self.first_moment.cross(&m.angular),
+        }
+    }
+
+    /// Kinetic energy `½ mᵀ I_sp m` (J) of the body moving with twist `m`.
+    #[inline]
+    pub fn kinetic_energy(&self, m: &Motion) -> f64 {
+        0.5 * m.dot(&self.mul_motion(m))
+    }
+
+    /// This inertia (given in frame B) expressed in frame A, where `placement` is B relative
+    /// to A: `X_{B←A}ᵀ I X_{B←A}`.
+    #[inline]
+    pub fn act(&self, placement: &Se3) -> SpatialInertia {
+        let r = &placement.rotation;
+        let h_rot = r * self.first_moment;
+        let i_rot = r * self.inertia_origin * r.transpose();
+        let t = &placement.translation;
+        let tx = skew(t);
+        let hx = skew(&h_rot);
+        SpatialInertia {
+            mass: self.mass,
+            first_moment: h_rot + t * self.mass,
+            inertia_origin: i_rot - tx * tx * self.mass - tx * hx - hx * tx,
+        }
+    }
+
+    /// The same inertia as a general articulated inertia.
+    pub fn to_articulated(&self) -> ArticulatedInertia {
+        let hx = skew(&self.first_moment);
+        ArticulatedInertia {
+            angular: self.inertia_origin,
+            coupling: hx,
+            linear: Matrix3::from_diagonal_element(self.mass),
+        }
+    }
+}
+
+impl Add for SpatialInertia {
+    type Output = SpatialInertia;
+    #[inline]
+    fn add(self, o: SpatialInertia) -> SpatialInertia {
+        SpatialInertia {
+            mass: self.mass + o.mass,
+            first_moment: self.first_moment + o.first_moment,
+            inertia_origin: self.inertia_origin + o.inertia_origin,
+        }
+    }
+}
+
+impl AddAssign for SpatialInertia {
+    #[inline]
+    fn add_assign(&mut self, o: SpatialInertia) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        self.inertia_origin += o.inertia_origin;
+    }
+}
+
+/// A symmetric 6×6 articulated-body inertia in blocks, `[[angular, coupling], [couplingᵀ,
+/// linear]]` (Featherstone order), used by the ABA (PHYSICS.md §8.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArticulatedInertia {
+    /// Angular–angular block (kg m²).
+    pub angular: Matrix3<f64>,
+    /// Angular–linear block (kg m).
+    pub coupling: Matrix3<f64>,
+    /// Linear–linear block (kg).
+    pub linear: Matrix3<f64>,
+}
+
+impl Default for ArticulatedInertia {
+    fn default() -> Self {
+        Self { angular: Matrix3::zeros(), coupling: Matrix3::zeros(), linear: Matrix3::zeros() }
+    }
+}
+
+impl ArticulatedInertia {
+    /// `I_A * m`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            angular: self.angular * m.angular + self.coupling * m.linear,
+            linear: self.coupling.tr_mul(&m.angular) + self.linear * m.linear,
+        }
+    }
+
+    /// `I_A - u uᵀ / d` for the force-like column `u`.
+    #[inline]
+    pub fn sub_rank_one(&mut self, u: &Force, inv_d: f64) {
+        let ua = u.angular * inv_d;
+        let ul = u.linear * inv_d;
+        self.angular -= ua * u.angular.transpose();
+        self.coupling -= ua * u.linear.transpose();
+        self.linear -= ul * u.linear.transpose();
+    }
+
+    /// This inertia (given in frame B) expressed in frame A, `placement` being B relative to A
+    /// (`Xᵀ I_A X`, PHYSICS.md §8.4).
+    #[inline]
+    pub fn act(&self, placement: &Se3) -> ArticulatedInertia {
+        let r = &placement.rotation;
+        let rt = r.transpose();
+        let a = r * self.angular * rt;
+        let b = r * self.coupling * rt;
+        let c = r * self.linear * rt;
+        let tx = skew(&placement.translation);
+        let b_tx = b * tx;
+        let tx_c = tx * c;
+        ArticulatedInertia { angular: a - b_tx - b_tx.transpose() - tx_c * tx, coupling: b + tx_c, linear: c }
+    }
+
+    /// The full 6×6 matrix, Featherstone order `[angular; linear]`.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.angular);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.coupling);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&self.coupling.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.linear);
+        m
+    }
+}
+
+impl AddAssign for ArticulatedInertia {
+    #[inline]
+    fn add_assign(&mut self, o: ArticulatedInertia) {
+        self.angular += o.angular;
+        self.coupling += o.coupling;
+        self.linear += o.linear;
+    }
+}

@@ -1,0 +1,8 @@
+//! # cfsr
+//!
+//! The std facade of the controlled-floating space robot library: URDF loading and export,
+//! the `cfsr` command-line tool, and re-exports of the allocation-free [`cfsr_core`].
+
+pub use cfsr_core as core;
+
+pub mod urdf;
