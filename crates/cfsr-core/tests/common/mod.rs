@@ -5,7 +5,7 @@ use cfsr_core::{
     config::random_configuration, kinematics::rotation_from_euler_zyx, spatial::Se3, Body, Joint, JointKind,
     JointLimits, Model, Name,
 };
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Dim, Matrix, Matrix3, RawStorage, Vector3};
 
 /// PHYSICS.md Appendix A: the deterministic 2-link golden model.
 pub fn appendix_a_model() -> Model {
@@ -56,11 +56,17 @@ pub fn appendix_a_model() -> Model {
 /// A branched tree: 3-link arm and a 2-link arm (one prismatic joint) on a 150 kg base with a
 /// CoM offset, arbitrary axes and joint offsets, full inertias (as PHYSICS.md §12's test systems).
 pub fn test_tree() -> Model {
+    scaled_test_tree(1.0, 1.0)
+}
+
+/// [`test_tree`] with every length scaled by `ls` and every mass by `ms` (test T15).
+pub fn scaled_test_tree(ls: f64, ms: f64) -> Model {
+    let is = ms * ls * ls;
     let base = Body::new(
         &Name::new("base").unwrap(),
-        150.0,
-        Vector3::new(0.1, -0.05, 0.08),
-        Matrix3::new(45.0, 2.0, -1.0, 2.0, 38.0, 0.5, -1.0, 0.5, 32.0),
+        150.0 * ms,
+        Vector3::new(0.1, -0.05, 0.08) * ls,
+        Matrix3::new(45.0, 2.0, -1.0, 2.0, 38.0, 0.5, -1.0, 0.5, 32.0) * is,
     )
     .unwrap();
     let mut m = Model::new("tree", "base", base).unwrap();
@@ -75,22 +81,23 @@ pub fn test_tree() -> Model {
         let name = format!("link{}", k + 1);
         let body = Body::new(
             &Name::new(&name).unwrap(),
-            mass,
-            Vector3::new(0.2, 0.02 * k as f64, -0.01),
-            Matrix3::new(0.06, 0.002, -0.001, 0.002, 0.3 + 0.01 * k as f64, 0.003, -0.001, 0.003, 0.28),
+            mass * ms,
+            Vector3::new(0.2, 0.02 * k as f64, -0.01) * ls,
+            Matrix3::new(0.1, 0.002, -0.001, 0.002, 0.3 + 0.01 * k as f64, 0.003, -0.001, 0.003, 0.28) * is,
         )
         .unwrap();
         let joint = Joint {
             kind,
             parent,
-            placement: Se3::new(rotation_from_euler_zyx(rpy[0], rpy[1], rpy[2]), Vector3::from(xyz)),
+            placement: Se3::new(rotation_from_euler_zyx(rpy[0], rpy[1], rpy[2]), Vector3::from(xyz) * ls),
             axis: Vector3::from(axis),
-            limits: JointLimits { lower: -3.0, upper: 3.0, velocity: 1.0, effort: 100.0 },
+            limits: JointLimits { lower: -3.0 * ls, upper: 3.0 * ls, velocity: 1.0, effort: 100.0 },
             damping: 0.0,
         };
         m.add_joint(&format!("joint{}", k + 1), joint, &name, body).unwrap();
     }
-    m.add_frame("tool", 3, Se3::new(rotation_from_euler_zyx(0.2, 0.1, -0.3), Vector3::new(0.3, 0.0, 0.05))).unwrap();
+    m.add_frame("tool", 3, Se3::new(rotation_from_euler_zyx(0.2, 0.1, -0.3), Vector3::new(0.3, 0.0, 0.05) * ls))
+        .unwrap();
     m
 }
 
@@ -120,8 +127,9 @@ pub fn random_state(model: &Model, seed: u64) -> (Vec<f64>, Vec<f64>) {
     (q, v)
 }
 
-pub fn dmat(view: impl Into<DMatrix<f64>>) -> DMatrix<f64> {
-    view.into()
+/// Any nalgebra matrix or view as an owned dynamic matrix.
+pub fn dmat<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: Matrix<f64, R, C, S>) -> DMatrix<f64> {
+    DMatrix::from_fn(m.nrows(), m.ncols(), |r, c| m[(r, c)])
 }
 
 pub fn dvec(x: &[f64]) -> DVector<f64> {
