@@ -1,0 +1,78 @@
+//! A counting global allocator proves the kinematics and dynamics calls allocate nothing.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use cfsr_core::{
+    config::{integrate, random_configuration},
+    dynamics::{
+        aba, bias_forces, centroidal_momentum_matrix, coriolis_matrix, crba, generalized_jacobian, kinetic_energy,
+        momentum, rnea, ExternalForces, RootMotion,
+    },
+    kinematics::{
+        base_rate_jacobian, body_com_jacobian, center_of_mass, com_jacobian, frame_acceleration_drift, frame_jacobian,
+        frame_velocity, BaseRates, ReferenceFrame,
+    },
+    report::{paper_model, PaperModel},
+    robots::default_servicer,
+    Data,
+};
+use nalgebra::Vector3;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards every call unchanged to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn dynamics_calls_allocate_nothing() {
+    let model = default_servicer().unwrap();
+    let mut data = Box::new(Data::new());
+    let mut paper = Box::new(PaperModel::default());
+    let (nq, nv) = (model.nq(), model.nv());
+    let mut q = [0.0; cfsr_core::MAX_NQ];
+    let mut q_next = [0.0; cfsr_core::MAX_NQ];
+    let v = [0.1; cfsr_core::MAX_NV];
+    let tau = [0.5; cfsr_core::MAX_NV];
+    let root = RootMotion::rotating(Vector3::new(0.0, 0.0, 1.1e-3), Vector3::zeros());
+    let fext = ExternalForces::zero();
+    let ee = model.frame_index("end_effector").unwrap();
+
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    random_configuration(&model, 3, &mut q[..nq]).unwrap();
+    let (q, v, tau) = (&q[..nq], &v[..nv], &tau[..nv]);
+    crba(&model, &mut data, q).unwrap();
+    rnea(&model, &mut data, q, v, tau, &root, Some(&fext)).unwrap();
+    bias_forces(&model, &mut data, q, v, &root).unwrap();
+    aba(&model, &mut data, q, v, tau, &root, Some(&fext)).unwrap();
+    kinetic_energy(&model, &mut data, q, v).unwrap();
+    momentum(&model, &mut data, q, v).unwrap();
+    center_of_mass(&model, &mut data, q).unwrap();
+    com_jacobian(&model, &mut data, q).unwrap();
+    frame_jacobian(&model, &mut data, q, ee, ReferenceFrame::Aligned).unwrap();
+    body_com_jacobian(&model, &mut data, q, 3, ReferenceFrame::Local).unwrap();
+    base_rate_jacobian(&model, &mut data, q, ee, BaseRates::EulerZyx).unwrap();
+    frame_velocity(&model, &mut data, q, v, ee, ReferenceFrame::Local).unwrap();
+    frame_acceleration_drift(&model, &mut data, q, v, ee, ReferenceFrame::Aligned).unwrap();
+    centroidal_momentum_matrix(&model, &mut data, q).unwrap();
+    coriolis_matrix(&model, &mut data, q, v).unwrap();
+    generalized_jacobian(&model, &mut data, q, ee).unwrap();
+    paper_model(&model, &mut data, q, v, &mut paper).unwrap();
+    integrate(&model, q, v, 0.01, &mut q_next[..nq]).unwrap();
+    // Error paths allocate nothing either.
+    assert!(aba(&model, &mut data, &q[..nq - 1], v, tau, &root, None).is_err());
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "dynamics calls allocated {} times", after - before);
+}
