@@ -5,4 +5,6 @@
 
 pub use cfsr_core as core;
 
+pub mod eval;
+pub mod inspect;
 pub mod urdf;

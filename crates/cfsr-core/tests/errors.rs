@@ -82,7 +82,8 @@ fn model_construction_validates() {
         Body::new(&name, 1.0, Vector3::zeros(), asym).unwrap_err(),
         Error::InvalidInertia { body: name, defect: InertiaDefect::NotSymmetric }
     );
-    let mut model = Model::new("m", "base", Body::new(&name, 1.0, Vector3::zeros(), Matrix3::identity()).unwrap()).unwrap();
+    let mut model =
+        Model::new("m", "base", Body::new(&name, 1.0, Vector3::zeros(), Matrix3::identity()).unwrap()).unwrap();
     let mut joint = Joint {
         kind: JointKind::Revolute,
         parent: 0,

@@ -4,9 +4,7 @@ mod common;
 
 use cfsr_core::{
     config::integrate,
-    dynamics::{
-        aba, bias_forces, coriolis_matrix, crba, generalized_jacobian, rnea, ExternalForces, RootMotion,
-    },
+    dynamics::{aba, bias_forces, coriolis_matrix, crba, generalized_jacobian, rnea, ExternalForces, RootMotion},
     kinematics::{
         base_rate_jacobian, body_com_jacobian, euler_rate_to_body_rate, euler_rate_to_reference_rate,
         euler_zyx_from_rotation, forward_kinematics, frame_jacobian, frame_velocity, rotation_from_euler_zyx,
@@ -104,14 +102,18 @@ fn frame_and_com_jacobians_equal_finite_differences() {
         let (q, _) = random_state(&model, 7);
         for frame in 0..model.frames().len() {
             let f = model.frames()[frame];
-            let aligned = dmat(frame_jacobian(&model, &mut data, &q, frame, ReferenceFrame::Aligned).unwrap().columns(0, model.nv()));
+            let aligned = dmat(
+                frame_jacobian(&model, &mut data, &q, frame, ReferenceFrame::Aligned).unwrap().columns(0, model.nv()),
+            );
             let (jv, jw) = fd_point_jacobian(&model, &q, f.body, &f.placement.translation);
             let mut fd = DMatrix::zeros(6, model.nv());
             fd.view_mut((0, 0), (3, model.nv())).copy_from(&jv);
             fd.view_mut((3, 0), (3, model.nv())).copy_from(&jw);
             assert!(rel_err(&aligned, &fd) < 1e-8, "frame {frame}: {}", rel_err(&aligned, &fd));
             // Local = blockdiag(Rᵀ, Rᵀ) aligned.
-            let local = dmat(frame_jacobian(&model, &mut data, &q, frame, ReferenceFrame::Local).unwrap().columns(0, model.nv()));
+            let local = dmat(
+                frame_jacobian(&model, &mut data, &q, frame, ReferenceFrame::Local).unwrap().columns(0, model.nv()),
+            );
             let rt = dmat(data.frame_placements[frame].rotation.transpose());
             let mut expect = DMatrix::zeros(6, model.nv());
             expect.view_mut((0, 0), (3, model.nv())).copy_from(&(&rt * aligned.rows(0, 3)));
@@ -119,7 +121,9 @@ fn frame_and_com_jacobians_equal_finite_differences() {
             assert!(rel_err(&local, &expect) < 1e-12);
         }
         for (i, b) in model.bodies().iter().enumerate() {
-            let j = dmat(body_com_jacobian(&model, &mut data, &q, i, ReferenceFrame::Aligned).unwrap().columns(0, model.nv()));
+            let j = dmat(
+                body_com_jacobian(&model, &mut data, &q, i, ReferenceFrame::Aligned).unwrap().columns(0, model.nv()),
+            );
             let (jv, _) = fd_point_jacobian(&model, &q, i, &b.com());
             assert!(rel_err(&j.rows(0, 3).into_owned(), &jv) < 1e-8);
         }
@@ -175,7 +179,11 @@ fn t4_bias_equals_kane() {
             let b = bias_forces(&model, &mut data, &q, &v, &RootMotion::INERTIAL).unwrap().to_vec();
             let mut kane = DVector::zeros(model.nv());
             for (i, body) in model.bodies().iter().enumerate() {
-                let j = dmat(body_com_jacobian(&model, &mut data, &q, i, ReferenceFrame::Aligned).unwrap().columns(0, model.nv()));
+                let j = dmat(
+                    body_com_jacobian(&model, &mut data, &q, i, ReferenceFrame::Aligned)
+                        .unwrap()
+                        .columns(0, model.nv()),
+                );
                 let r = data.placements[i].rotation;
                 let inertia = r * body.inertia_com() * r.transpose();
                 let twist = &j * dvec(&v);
@@ -226,7 +234,12 @@ fn t12_generalized_jacobian_at_zero_momentum() {
             let hm = mass_matrix(&model, &mut data, &q);
             let n = model.n_joints();
             let thetadot = dvec(&v[6..]);
-            let vb = hm.view((0, 0), (6, 6)).into_owned().cholesky().unwrap().solve(&(-(hm.view((0, 6), (6, n)) * &thetadot)));
+            let vb = hm
+                .view((0, 0), (6, 6))
+                .into_owned()
+                .cholesky()
+                .unwrap()
+                .solve(&(-(hm.view((0, 6), (6, n)) * &thetadot)));
             v[..6].copy_from_slice(vb.as_slice());
             let jstar = generalized_jacobian(&model, &mut data, &q, frame).unwrap();
             let predicted = dmat(jstar.columns(0, n)) * &thetadot;
@@ -268,7 +281,8 @@ fn t15_unit_scaling_of_rnea() {
     let force_scale = ms * ls / (ts * ts);
     let torque_scale = ms * ls * ls / (ts * ts);
     let mut fext_s = ExternalForces::zero();
-    fext_s.forces[2] = cfsr_core::spatial::Force::new(fext.forces[2].angular * torque_scale, fext.forces[2].linear * force_scale);
+    fext_s.forces[2] =
+        cfsr_core::spatial::Force::new(fext.forces[2].angular * torque_scale, fext.forces[2].linear * force_scale);
     let tau_s = rnea(&scaled, &mut data, &qs, &vs, &as_, &root_s, Some(&fext_s)).unwrap().to_vec();
     assert_eq!(force_scale, 7.5);
     assert_eq!(torque_scale, 75.0);
@@ -321,7 +335,8 @@ fn t17_paper_blocks_match_closed_forms_and_stay_finite() {
             i_b += inertia - skew(&r_ib) * skew(&r_ib) * body.mass();
             if i > 0 {
                 // Base-relative CoM Jacobians: joint columns of the aligned CoM Jacobian.
-                let j = dmat(body_com_jacobian(&model, &mut data, &q, i, ReferenceFrame::Aligned).unwrap().columns(6, n));
+                let j =
+                    dmat(body_com_jacobian(&model, &mut data, &q, i, ReferenceFrame::Aligned).unwrap().columns(6, n));
                 let (jv, jw) = (j.rows(0, 3).into_owned(), j.rows(3, 3).into_owned());
                 let it = dmat(inertia);
                 let top = &jv * body.mass();
@@ -350,14 +365,18 @@ fn t17_paper_blocks_match_closed_forms_and_stay_finite() {
         // Base-rotation columns of the paper's Jacobian equal FD of the FK (erratum E13):
         // Reference-rate columns: ∂x/∂(rotation vector in T axes).
         let frame = model.frames().len() - 1;
-        let jt = dmat(base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::Reference).unwrap().columns(0, model.nv()));
+        let jt = dmat(
+            base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::Reference).unwrap().columns(0, model.nv()),
+        );
         let f = model.frames()[frame];
         let (jv, _) = fd_point_jacobian(&model, &q, f.body, &f.placement.translation);
         let r0 = data.placements[0].rotation;
         let fd_ref = &jv.view((0, 3), (3, 3)) * dmat(r0.transpose());
         assert!(rel_err(&jt.view((0, 3), (3, 3)).into_owned(), &fd_ref) < 1e-8);
-        let jb = dmat(base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::Body).unwrap().columns(0, model.nv()));
-        let je = dmat(base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::EulerZyx).unwrap().columns(0, model.nv()));
+        let jb =
+            dmat(base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::Body).unwrap().columns(0, model.nv()));
+        let je =
+            dmat(base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::EulerZyx).unwrap().columns(0, model.nv()));
         let e = euler_zyx_from_rotation(&r0);
         let expect_e = jb.view((0, 3), (6, 3)) * dmat(euler_rate_to_body_rate(e.x, e.y));
         assert!(rel_err(&je.view((0, 3), (6, 3)).into_owned(), &expect_e) < 1e-12);
