@@ -88,7 +88,9 @@ fn round_trip_fixture_with_fixed_links_and_continuous_joint() {
 #[test]
 fn rpy_round_trip_including_gimbal_lock() {
     let h = std::f64::consts::FRAC_PI_2;
-    for rpy in [[0.1, -0.2, 0.3], [3.0, 1.2, -2.9], [0.4, h, 0.7], [0.4, -h, 0.7], [0.0, 0.0, -3.14159265359]] {
+    for rpy in
+        [[0.1, -0.2, 0.3], [3.0, 1.2, -2.9], [0.4, h, 0.7], [0.4, -h, 0.7], [0.0, 0.0, 1e-9 - std::f64::consts::PI]]
+    {
         let r = urdf::rpy_to_matrix(&rpy);
         let back = urdf::rpy_to_matrix(&urdf::matrix_to_rpy(&r));
         assert!((r - back).abs().max() < 1e-15, "{rpy:?}");
@@ -117,6 +119,7 @@ fn check_against_pinocchio(urdf_file: &str, json_file: &str) {
     assert!((model.total_mass() - mass).abs() <= 1e-12, "{urdf_file}: mass {} vs {mass}", model.total_mass());
 
     // The mass matrix at every fixture state: same bodies, placements, axes and inertias.
+    let mut worst = 0.0f64;
     for (s, state) in json["states"].as_array().unwrap().iter().enumerate() {
         let q: Vec<f64> = state["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
         let expected: Vec<Vec<f64>> = state["mass_matrix"]
@@ -128,8 +131,10 @@ fn check_against_pinocchio(urdf_file: &str, json_file: &str) {
         let got = mass_matrix(&model, &q);
         let scale = expected.iter().flatten().fold(1.0f64, |m, x| m.max(x.abs()));
         let d = max_abs_diff(&got, &expected);
-        assert!(d <= 1e-11 * scale, "{urdf_file} state {s}: mass matrix differs from Pinocchio's by {d}");
+        assert!(d <= 1e-13 * scale, "{urdf_file} state {s}: mass matrix differs from Pinocchio's by {d}");
+        worst = worst.max(d / scale);
     }
+    eprintln!("{urdf_file}: mass matrix vs Pinocchio, worst relative difference {worst:.1e}");
 }
 
 #[test]
@@ -389,7 +394,17 @@ fn unknown_joint_type_is_an_error() {
         "  <joint name=\"odd\" type=\"telescopic\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n{}",
         link("arm", "1", UNIT_INERTIA)
     ));
-    assert_names(&error_of(&xml), &["telescopic"]);
+    assert_names(&error_of(&xml), &["URDF joint `odd`", "type `telescopic` is not supported"]);
+}
+
+#[test]
+fn absurdly_deep_xml_is_rejected_not_a_stack_overflow() {
+    let n = 100_000;
+    let xml = format!("<robot name=\"r\"><link name=\"a\">{}{}</link></robot>", "<x>".repeat(n), "</x>".repeat(n));
+    assert_names(&error_of(&xml), &["URDF", "nested"]);
+    // Comments, CDATA, quoted `>` and self-closing tags do not count as nesting.
+    let ok = robot("<!-- <a><b><c> --><![CDATA[<d><e>]]><x attr=\"a>b\"/>");
+    assert!(urdf::load_str(&ok, None).is_ok());
 }
 
 #[test]
@@ -463,9 +478,27 @@ fn not_xml_at_all() {
 #[test]
 fn xml_but_not_a_robot() {
     let msg = error_of("<?xml version=\"1.0\"?><html><body/></html>");
-    assert_names(&msg, &["URDF"]);
+    assert_names(&msg, &["URDF: no <link> found"]);
     let msg = error_of("<robot name=\"empty\"/>");
     assert_names(&msg, &["URDF robot `empty`", "no <link>"]);
+}
+
+#[test]
+fn truncated_and_corrupted_fixtures_never_panic() {
+    for file in ["ur5_robot.urdf", "panda.urdf", "dual_arm_servicer.urdf"] {
+        let text = std::fs::read_to_string(fixture_dir().join("urdf").join(file)).unwrap();
+        let mut cuts: Vec<usize> = (0..text.len()).step_by(97).collect();
+        cuts.push(text.len() - 1);
+        for cut in cuts.into_iter().filter(|&c| text.is_char_boundary(c)) {
+            let truncated = &text[..cut];
+            assert!(std::panic::catch_unwind(|| urdf::load_str(truncated, None)).is_ok(), "{file} cut at {cut}");
+        }
+        // Swap a few structural characters for others.
+        for (k, (from, to)) in [("\"", "'"), ("<", " "), ("/>", ">"), ("0.", "-"), ("e", "E")].iter().enumerate() {
+            let corrupted = text.replacen(from, to, 5 + 3 * k);
+            assert!(std::panic::catch_unwind(|| urdf::load_str(&corrupted, None)).is_ok(), "{file}: {from} -> {to}");
+        }
+    }
 }
 
 #[test]
@@ -554,7 +587,8 @@ fn package_uris_resolve_without_ros() {
     assert_eq!(urdf::package_path(&abs, None, &[]).unwrap(), mesh);
 
     // 5. Missing packages and files are errors naming the URI, never panics.
-    let err = urdf::package_path("package://nope/meshes/x.stl", Some(&urdf_dir), &[root.clone()]).unwrap_err();
+    let err =
+        urdf::package_path("package://nope/meshes/x.stl", Some(&urdf_dir), std::slice::from_ref(root)).unwrap_err();
     assert_names(&err.to_string(), &["URDF resource `package://nope/meshes/x.stl`", "package `nope`"]);
     let err = urdf::package_path("package://my_robot/meshes/missing.stl", Some(&urdf_dir), &[]).unwrap_err();
     assert_names(&err.to_string(), &["missing.stl"]);

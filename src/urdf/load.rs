@@ -42,25 +42,132 @@ pub fn load_str(xml: &str, base_dir: Option<&Path>) -> Result<Model, UrdfError> 
     build(&robot)
 }
 
-/// `urdf_rs::read_from_string`, with any panic inside the XML stack turned into an error.
+/// Deepest element nesting accepted. URDFs nest about 6 deep; the XML stack under urdf-rs
+/// recurses per level, so absurd nesting would overflow the stack (an abort, not a panic).
+const MAX_XML_DEPTH: usize = 64;
+
+/// `urdf_rs::read_from_string`, guarded: no pathological nesting reaches it, and any panic
+/// inside the XML stack becomes an error.
 fn parse(xml: &str) -> Result<urdf_rs::Robot, UrdfError> {
     if xml.trim().is_empty() {
         return Err(UrdfError::new(UrdfSubject::Document, "the document is empty"));
     }
-    let result = std::panic::catch_unwind(|| urdf_rs::read_from_string(xml));
-    match result {
-        Ok(Ok(robot)) => Ok(robot),
-        Ok(Err(e)) => Err(UrdfError::new(
+    if xml_depth(xml) > MAX_XML_DEPTH {
+        return Err(UrdfError::new(
             UrdfSubject::Document,
-            format!("not a valid URDF document: {}", one_line(&e.to_string())),
-        )
-        .with_source(e)),
+            format!("elements are nested more than {MAX_XML_DEPTH} deep; not a URDF"),
+        ));
+    }
+    match std::panic::catch_unwind(|| urdf_rs::read_from_string(xml)) {
+        Ok(Ok(robot)) => Ok(robot),
+        Ok(Err(e)) => {
+            let text = one_line(&e.to_string());
+            if let Some(kind) = unknown_variant(&text) {
+                if let Some(joint) = joint_with_type(xml, kind) {
+                    return Err(UrdfError::joint(
+                        &joint,
+                        format!(
+                            "type `{kind}` is not supported inside the tree (only revolute, continuous, prismatic, fixed)"
+                        ),
+                    )
+                    .with_source(e));
+                }
+            }
+            Err(UrdfError::new(UrdfSubject::Document, format!("not a valid URDF document: {text}")).with_source(e))
+        }
         Err(_) => Err(UrdfError::new(UrdfSubject::Document, "not a valid URDF document (the XML parser failed)")),
     }
 }
 
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// `X` in urdf-rs's "unknown variant `X`, expected one of ..." (an unknown joint type).
+fn unknown_variant(message: &str) -> Option<&str> {
+    let rest = &message[message.find("unknown variant `")? + "unknown variant `".len()..];
+    Some(&rest[..rest.find('`')?])
+}
+
+/// The name of the first `<joint ... type="kind">` in `xml`, for naming the culprit of an
+/// unknown joint type (urdf-rs's own message does not).
+fn joint_with_type(xml: &str, kind: &str) -> Option<String> {
+    let attribute = |tag: &str, name: &str| -> Option<String> {
+        let mut from = 0;
+        while let Some(at) = tag[from..].find(name) {
+            let start = from + at;
+            from = start + name.len();
+            let before_ok = tag[..start].ends_with(|c: char| c.is_whitespace());
+            let rest = tag[from..].trim_start();
+            if let (true, Some(rest)) = (before_ok, rest.strip_prefix('=')) {
+                let rest = rest.trim_start();
+                let quote = rest.chars().next().filter(|&q| q == '"' || q == '\'')?;
+                let value = &rest[1..];
+                return value.find(quote).map(|end| value[..end].to_owned());
+            }
+        }
+        None
+    };
+    let mut rest = xml;
+    while let Some(at) = rest.find("<joint") {
+        let tag_start = &rest[at + "<joint".len()..];
+        let end = tag_start.find('>').unwrap_or(tag_start.len());
+        let tag = &tag_start[..end];
+        if tag.starts_with(|c: char| c.is_whitespace()) && attribute(tag, "type").as_deref() == Some(kind) {
+            return attribute(tag, "name");
+        }
+        rest = &tag_start[end..];
+    }
+    None
+}
+
+/// Deepest element nesting of `xml`, scanning tags only (comments, CDATA, processing
+/// instructions and declarations skipped; quoted attribute values may hold `>`). Exact for
+/// well-formed XML; for malformed XML only an estimate, which the parser then rejects anyway.
+fn xml_depth(xml: &str) -> usize {
+    let b = xml.as_bytes();
+    let skip_past = |from: usize, end: &[u8]| -> usize {
+        b[from..].windows(end.len()).position(|w| w == end).map_or(b.len(), |p| from + p + end.len())
+    };
+    let (mut i, mut depth, mut max) = (0, 0usize, 0usize);
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_past(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_past(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_past(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_past(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_past(i + 2, b">");
+        } else {
+            // An opening tag: find its `>` outside quotes; `/>` closes it at once.
+            let mut j = i + 1;
+            let mut quote = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if !(j < b.len() && b[j - 1] == b'/') {
+                depth += 1;
+                max = max.max(depth);
+            }
+            i = j + 1;
+        }
+    }
+    max
 }
 
 /// The kinematic tree of a URDF, checked: one root, no cycle, every link a child at most once.
@@ -75,6 +182,9 @@ struct Tree<'r> {
 
 fn build_tree(robot: &urdf_rs::Robot) -> Result<Tree<'_>, UrdfError> {
     if robot.links.is_empty() {
+        if robot.name.is_empty() {
+            return Err(UrdfError::new(UrdfSubject::Document, "no <link> found (is this a <robot> URDF?)"));
+        }
         return Err(UrdfError::robot(&robot.name, "has no <link>"));
     }
     let mut link_index: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
@@ -320,8 +430,8 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, UrdfError> {
         cfsr_core::Error::InvalidMass { body, mass } => UrdfError::link(
             body.as_str(),
             format!(
-                "moving body with no mass ({mass} kg, its fixed children included); every link moved by a \
-                 joint, and the root link, needs an <inertial> with mass > 0 on it or on a link fixed to it"
+                "moving body with no mass ({mass} kg with its fixed children): give it, or a link fixed to it, \
+                 an <inertial> with mass > 0"
             ),
         )
         .with_source(e),
