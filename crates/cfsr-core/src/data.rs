@@ -29,17 +29,19 @@ pub struct Data {
     /// Placement of each frame relative to the reference frame. [`crate::kinematics::forward_kinematics`].
     pub frame_placements: [Se3; MAX_FRAMES],
     /// Spatial velocity of each body (body coordinates), including the root motion when one is
-    /// given. RNEA, ABA, velocity kinematics.
+    /// given. RNEA, velocity kinematics.
     pub velocities: [Motion; MAX_BODIES],
-    /// Spatial acceleration of each body (body coordinates). RNEA, ABA, velocity kinematics
+    /// Spatial acceleration of each body (body coordinates). RNEA, velocity kinematics
     /// (there with zero `v̇`: the drift `J̇ v`).
     pub accelerations: [Motion; MAX_BODIES],
     /// Spatial force transmitted by each body's joint (body coordinates). RNEA.
     pub forces: [Force; MAX_BODIES],
-    /// Composite (subtree) inertia of each body (body coordinates). CRBA.
+    /// Composite (subtree) inertia of each body in reference coordinates (about the
+    /// reference origin). CRBA.
     pub composite_inertias: [SpatialInertia; MAX_BODIES],
     /// Motion-subspace columns of every velocity coordinate in reference coordinates (spatial
-    /// motions about the reference origin). [`crate::kinematics::compute_jacobian_columns`].
+    /// motions about the reference origin). [`crate::kinematics::compute_jacobian_columns`]
+    /// and the CRBA.
     pub jacobian_columns: [Motion; MAX_NV],
     /// Generalized force output (RNEA, bias).
     pub tau: VectorNv,
@@ -60,6 +62,9 @@ pub struct Data {
     pub(crate) aba_d_inv: [f64; MAX_BODIES],
     pub(crate) aba_u_scalar: [f64; MAX_BODIES],
     pub(crate) aba_c: [Motion; MAX_BODIES],
+    pub(crate) aba_s: [Motion; MAX_BODIES],
+    pub(crate) aba_v: [Motion; MAX_BODIES],
+    pub(crate) aba_a: [Motion; MAX_BODIES],
 }
 
 impl Default for Data {
@@ -92,6 +97,9 @@ impl Data {
             aba_d_inv: [0.0; MAX_BODIES],
             aba_u_scalar: [0.0; MAX_BODIES],
             aba_c: [Motion::zero(); MAX_BODIES],
+            aba_s: [Motion::zero(); MAX_BODIES],
+            aba_v: [Motion::zero(); MAX_BODIES],
+            aba_a: [Motion::zero(); MAX_BODIES],
         }
     }
 }

@@ -1,6 +1,6 @@
 use nalgebra::{Matrix3, Vector3};
 
-use crate::spatial::{skew, Force, Motion, Se3};
+use crate::spatial::{Force, Motion, Se3};
 
 /// Kind of a one-degree-of-freedom joint (URDF `revolute`, `continuous`, `prismatic`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,7 +74,10 @@ impl Joint {
             translation: self.placement.translation,
         };
         match self.kind {
-            JointKind::Revolute => rotate(libm::cos(q[0]), libm::sin(q[0])),
+            JointKind::Revolute => {
+                let (s, c) = libm::sincos(q[0]);
+                rotate(c, s)
+            }
             JointKind::Continuous => rotate(q[0], q[1]),
             JointKind::Prismatic => Se3 {
                 rotation: self.placement.rotation,
@@ -117,9 +120,20 @@ impl Joint {
 }
 
 /// Rodrigues' rotation `Rot(a, θ) = E3 + sin θ [a]× + (1 − cos θ) [a]×²` (PHYSICS.md §3),
-/// from `c = cos θ`, `s = sin θ`.
+/// from `c = cos θ`, `s = sin θ`, in the equivalent form `c E3 + s [a]× + (1 − c) a aᵀ`.
 #[inline]
 pub fn axis_rotation_cs(axis: &Vector3<f64>, c: f64, s: f64) -> Matrix3<f64> {
-    let ax = skew(axis);
-    Matrix3::identity() + ax * s + ax * ax * (1.0 - c)
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    let k = 1.0 - c;
+    Matrix3::new(
+        c + k * x * x,
+        k * x * y - s * z,
+        k * x * z + s * y,
+        k * x * y + s * z,
+        c + k * y * y,
+        k * y * z - s * x,
+        k * x * z - s * y,
+        k * y * z + s * x,
+        c + k * z * z,
+    )
 }

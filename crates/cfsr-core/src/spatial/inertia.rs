@@ -70,20 +70,22 @@ impl SpatialInertia {
     }
 
     /// This inertia (given in frame B) expressed in frame A, where `placement` is B relative
-    /// to A: `X_{B←A}ᵀ I X_{B←A}`.
+    /// to A: `X_{B←A}ᵀ I X_{B←A}`. With `h' = R h` and `t` the translation, the parallel-axis
+    /// shift is `I_A = R I_O Rᵀ + (m|t|² + 2 t·h') E3 − m t tᵀ − h' tᵀ − t h'ᵀ`.
     #[inline]
     pub fn act(&self, placement: &Se3) -> SpatialInertia {
         let r = &placement.rotation;
         let h_rot = r * self.first_moment;
-        let i_rot = r * self.inertia_origin * r.transpose();
         let t = &placement.translation;
-        let tx = skew(t);
-        let hx = skew(&h_rot);
-        SpatialInertia {
-            mass: self.mass,
-            first_moment: h_rot + t * self.mass,
-            inertia_origin: i_rot - tx * tx * self.mass - tx * hx - hx * tx,
-        }
+        let mut i = r * self.inertia_origin * r.transpose();
+        let diag = self.mass * t.norm_squared() + 2.0 * t.dot(&h_rot);
+        let mt = t * self.mass + h_rot;
+        // −m t tᵀ − h' tᵀ − t h'ᵀ = −(m t + h') tᵀ − t h'ᵀ
+        i -= mt * t.transpose() + t * h_rot.transpose();
+        i[(0, 0)] += diag;
+        i[(1, 1)] += diag;
+        i[(2, 2)] += diag;
+        SpatialInertia { mass: self.mass, first_moment: h_rot + t * self.mass, inertia_origin: i }
     }
 
     /// The same inertia as a general articulated inertia.
@@ -154,21 +156,6 @@ impl ArticulatedInertia {
         self.angular -= ua * u.angular.transpose();
         self.coupling -= ua * u.linear.transpose();
         self.linear -= ul * u.linear.transpose();
-    }
-
-    /// This inertia (given in frame B) expressed in frame A, `placement` being B relative to A
-    /// (`Xᵀ I_A X`, PHYSICS.md §8.4).
-    #[inline]
-    pub fn act(&self, placement: &Se3) -> ArticulatedInertia {
-        let r = &placement.rotation;
-        let rt = r.transpose();
-        let a = r * self.angular * rt;
-        let b = r * self.coupling * rt;
-        let c = r * self.linear * rt;
-        let tx = skew(&placement.translation);
-        let b_tx = b * tx;
-        let tx_c = tx * c;
-        ArticulatedInertia { angular: a - b_tx - b_tx.transpose() - tx_c * tx, coupling: b + tx_c, linear: c }
     }
 
     /// The full 6×6 matrix, Featherstone order `[angular; linear]`.
