@@ -88,7 +88,8 @@ pub fn aba<'d>(
         .to_matrix()
         .cholesky()
         .ok_or(Error::NotPositiveDefinite { what: "articulated inertia of the base" })?;
-    let a0v = chol.solve(&Vector6::new(u0.angular.x, u0.angular.y, u0.angular.z, u0.linear.x, u0.linear.y, u0.linear.z));
+    let a0v =
+        chol.solve(&Vector6::new(u0.angular.x, u0.angular.y, u0.angular.z, u0.linear.x, u0.linear.y, u0.linear.z));
     let a0 = Motion::new(a0v.fixed_rows::<3>(0).into_owned(), a0v.fixed_rows::<3>(3).into_owned());
     let nudot_b = base.act_inv_motion(&(a0 - root.acceleration - data.aba_c[0]));
     data.aba_a[0] = a0;

@@ -1,10 +1,6 @@
 use nalgebra::Vector3;
 
-use crate::{
-    dynamics::crba,
-    kinematics::com::com_from_placements,
-    Data, Matrix6xNv, Model, Result,
-};
+use crate::{dynamics::crba, kinematics::com::com_from_placements, Data, Matrix6xNv, Model, Result};
 
 /// Centroidal momentum matrix `A_G` (Orin & Goswami; Pinocchio's `computeCentroidalMap`):
 /// `h_G = A_G v`, rows `[linear (kg m/s); angular about the system CoM (kg m²/s)]` in

@@ -70,7 +70,7 @@ impl Joint {
     #[inline]
     pub fn child_placement(&self, q: &[f64]) -> Se3 {
         let rotate = |c: f64, s: f64| Se3 {
-            rotation: self.placement.rotation * axis_rotation_cs(&self.axis, c, s),
+            rotation: rotate_about_axis(&self.placement.rotation, &self.axis, c, s),
             translation: self.placement.translation,
         };
         match self.kind {
@@ -116,6 +116,26 @@ impl Joint {
     /// Whether the joint position is bounded by limits (revolute and prismatic joints).
     pub fn is_bounded(&self) -> bool {
         self.kind != JointKind::Continuous
+    }
+}
+
+/// `r * Rot(axis, θ)`; for an axis along x, y or z (most URDF joints) only two columns of `r`
+/// mix, as in Pinocchio's `JointModelRevolute{X,Y,Z}`.
+#[inline]
+fn rotate_about_axis(r: &Matrix3<f64>, axis: &Vector3<f64>, c: f64, s: f64) -> Matrix3<f64> {
+    let mix = |i: usize, j: usize| {
+        // Columns i, j rotate within their plane; the axis column stays.
+        let mut out = *r;
+        let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+        out.set_column(i, &(ci * c + cj * s));
+        out.set_column(j, &(cj * c - ci * s));
+        out
+    };
+    match (axis.x, axis.y, axis.z) {
+        (x, y, z) if x == 1.0 && y == 0.0 && z == 0.0 => mix(1, 2),
+        (x, y, z) if x == 0.0 && y == 1.0 && z == 0.0 => mix(2, 0),
+        (x, y, z) if x == 0.0 && y == 0.0 && z == 1.0 => mix(0, 1),
+        _ => r * axis_rotation_cs(axis, c, s),
     }
 }
 
