@@ -28,6 +28,10 @@ step "CLI: cfsr eval against live Pinocchio on robots and states not in the fixt
 cargo build --release --locked --bin cfsr
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/fixtures/check_eval.py
 
+step "Python package: pip install ./crates/cfsr-py (maturin, abi3 wheel), pytest against Pinocchio"
+.venv/bin/python -m pip install --quiet --force-reinstall --no-deps ./crates/cfsr-py
+.venv/bin/python -m pytest -q tests/python
+
 step "benchmarks compile (run them with: cargo bench --bench dynamics)"
 cargo bench --bench dynamics --locked --no-run
 

@@ -126,13 +126,19 @@ pub fn neutral(model: &Model, out: &mut [f64]) -> Result<()> {
     }
     out[..7].copy_from_slice(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
     for (k, j) in model.joints().iter().enumerate() {
-        set_joint_position(model, k, 0.0f64.clamp(j.limits.lower, j.limits.upper), out);
+        set_joint_position(model, k, 0.0f64.clamp(j.limits.lower, j.limits.upper), out)?;
     }
     Ok(())
 }
 
-/// Writes joint `k`'s position `x` (rad or m) into `q` in the joint's layout.
-pub fn set_joint_position(model: &Model, k: usize, x: f64, q: &mut [f64]) {
+/// Writes joint `k`'s position `x` (rad or m) into `q` (length nq) in the joint's layout.
+pub fn set_joint_position(model: &Model, k: usize, x: f64, q: &mut [f64]) -> Result<()> {
+    if q.len() != model.nq() {
+        return Err(Error::WrongLength { what: "q", expected: model.nq(), got: q.len() });
+    }
+    if k >= model.n_joints() {
+        return Err(Error::UnknownJoint { index: k });
+    }
     let i = model.q_index(k);
     if model.joints()[k].kind == JointKind::Continuous {
         q[i] = libm::cos(x);
@@ -140,6 +146,7 @@ pub fn set_joint_position(model: &Model, k: usize, x: f64, q: &mut [f64]) {
     } else {
         q[i] = x;
     }
+    Ok(())
 }
 
 /// A reproducible random configuration for `seed`: base position uniform in [-1, 1]³ m, a
@@ -165,7 +172,7 @@ pub fn random_configuration(model: &Model, seed: u64, out: &mut [f64]) -> Result
         let pi = core::f64::consts::PI;
         let lo = if j.limits.lower.is_finite() { j.limits.lower } else { -pi };
         let hi = if j.limits.upper.is_finite() { j.limits.upper } else { pi };
-        set_joint_position(model, k, lo + (hi - lo) * rng.uniform(), out);
+        set_joint_position(model, k, lo + (hi - lo) * rng.uniform(), out)?;
     }
     Ok(())
 }

@@ -33,6 +33,8 @@ pub enum Error {
     InvalidPlacement { name: Name },
     /// A body index does not exist in the model.
     UnknownBody { index: usize },
+    /// A joint index does not exist in the model.
+    UnknownJoint { index: usize },
     /// A frame index does not exist in the model.
     UnknownFrame { index: usize },
     /// No frame, body or joint has this name.
@@ -106,6 +108,7 @@ impl fmt::Display for Error {
                 write!(f, "placement of `{name}` is not finite or its rotation is not orthonormal")
             }
             Error::UnknownBody { index } => write!(f, "no body with index {index}"),
+            Error::UnknownJoint { index } => write!(f, "no joint with index {index}"),
             Error::UnknownFrame { index } => write!(f, "no frame with index {index}"),
             Error::UnknownName { name } => write!(f, "no frame, body or joint named `{name}`"),
             Error::DuplicateName { name } => write!(f, "name `{name}` is used twice"),

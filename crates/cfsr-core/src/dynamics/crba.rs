@@ -59,7 +59,8 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<MatrixNv
             h[(r, c)] = if r == c { ic0.mass } else { 0.0 };
             h[(r, 3 + c)] = -hx[(r, c)];
             h[(3 + r, c)] = hx[(r, c)];
-            h[(3 + r, 3 + c)] = ic0.inertia_origin[(r, c)];
+            // Symmetrised: the rotation R I Rᵀ is symmetric only to rounding.
+            h[(3 + r, 3 + c)] = 0.5 * (ic0.inertia_origin[(r, c)] + ic0.inertia_origin[(c, r)]);
         }
     }
     Ok(data.mass_matrix.generic_view((0, 0), (Dyn(nv), Dyn(nv))))

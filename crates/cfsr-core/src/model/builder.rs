@@ -175,14 +175,18 @@ impl Model {
     pub fn nq(&self) -> usize {
         self.nq
     }
-    /// First index of joint `k`'s entries in `q`.
+    /// First index of joint `k`'s entries in `q` (`k < n_joints`, else `nq`).
     #[inline]
     pub fn q_index(&self, joint: usize) -> usize {
-        self.q_index[joint]
+        if joint < self.n_joints {
+            self.q_index[joint]
+        } else {
+            self.nq
+        }
     }
-    /// Configuration entries of joint `k` within `q` (length [`Joint::nq`]).
+    /// Configuration entries of joint `k` within a validated `q` (length [`Joint::nq`]).
     #[inline]
-    pub fn joint_q<'q>(&self, joint: usize, q: &'q [f64]) -> &'q [f64] {
+    pub(crate) fn joint_q<'q>(&self, joint: usize, q: &'q [f64]) -> &'q [f64] {
         &q[self.q_index[joint]..self.q_index[joint] + self.joints[joint].nq()]
     }
     /// Velocity dimension `nv = 6 + n`.
@@ -209,9 +213,14 @@ impl Model {
     pub fn frames(&self) -> &[Frame] {
         &self.frames[..self.n_frames]
     }
-    /// Parent body of body `i ≥ 1`.
+    /// Parent body of `body`; `None` for the base or an index past the bodies.
+    pub fn parent_of(&self, body: usize) -> Option<usize> {
+        (1..self.n_bodies()).contains(&body).then(|| self.joints[body - 1].parent)
+    }
+
+    /// Parent of body `1 ≤ body < n_bodies` (internal loops over valid indices).
     #[inline]
-    pub fn parent(&self, body: usize) -> usize {
+    pub(crate) fn parent(&self, body: usize) -> usize {
         self.joints[body - 1].parent
     }
     /// Total mass M (kg).

@@ -1,0 +1,159 @@
+"""Same-run timing of cfsr's Python forward dynamics against Pinocchio's, from Python.
+
+For each robot (example-robot-data ur5 and panda, plus the repository's dual-arm servicer)
+both libraries load the same URDF on a free-flyer base with zero gravity. States are drawn
+beforehand (numpy seed), then:
+
+* per call: ``robot.forward_dynamics(q, v, tau)`` vs ``pin.aba(model, data, q, v, tau)``,
+  each call timed alone with ``time.perf_counter_ns`` over many calls cycling through the
+  precomputed states; the median is reported (includes all Python-call overhead);
+* batch: ``robot.forward_dynamics_batch`` over N = 10000 states vs a Python loop of
+  ``robot.forward_dynamics`` and of ``pin.aba`` over the same states (median of repeats).
+
+Prints a Markdown table. Run from the repository root after installing the package:
+    .venv/bin/python tests/python/bench_forward_dynamics.py [--calls 20000] [--batch 10000]
+"""
+
+import argparse
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+import cfsr
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+def _example_robot_data_dir():
+    for entry in map(Path, sys.path):
+        robots = entry / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+        if robots.is_dir():
+            return robots
+    return None
+
+
+def robots():
+    erd = _example_robot_data_dir()
+    out = []
+    if erd is not None:
+        out.append(("ur5", erd / "ur_description/urdf/ur5_robot.urdf"))
+        out.append(("panda", erd / "panda_description/urdf/panda.urdf"))
+    out.append(("dual_arm", REPO_ROOT / "tests/fixtures/urdf/dual_arm_servicer.urdf"))
+    return [(name, path) for name, path in out if path.is_file()]
+
+
+def random_states(model, n, rng):
+    qs = np.empty((n, model.nq))
+    for k in range(n):
+        q = np.empty(model.nq)
+        q[0:3] = rng.uniform(-2.0, 2.0, 3)
+        quat = rng.normal(size=4)
+        q[3:7] = quat / np.linalg.norm(quat)
+        for joint in model.joints[2:]:
+            i = joint.idx_q
+            if joint.nq == 2:
+                theta = rng.uniform(-np.pi, np.pi)
+                q[i : i + 2] = np.cos(theta), np.sin(theta)
+            else:
+                lo, hi = model.lowerPositionLimit[i], model.upperPositionLimit[i]
+                if not (np.isfinite(lo) and np.isfinite(hi)):
+                    lo, hi = -np.pi, np.pi
+                q[i] = rng.uniform(lo, hi)
+        qs[k] = q
+    return qs, rng.normal(size=(n, model.nv)), rng.normal(size=(n, model.nv))
+
+
+def per_call_ns(fn, qs, vs, ts, calls):
+    """Median wall time (ns) of one call, each call timed alone."""
+    n = len(qs)
+    rows = [(qs[k], vs[k], ts[k]) for k in range(n)]  # precomputed row views
+    for q, v, t in rows[: min(n, 200)]:  # warm-up
+        fn(q, v, t)
+    samples = []
+    clock = time.perf_counter_ns
+    for k in range(calls):
+        q, v, t = rows[k % n]
+        t0 = clock()
+        fn(q, v, t)
+        samples.append(clock() - t0)
+    return statistics.median(samples)
+
+
+def timed(fn, repeats):
+    best = []
+    for _ in range(repeats):
+        t0 = time.perf_counter_ns()
+        fn()
+        best.append(time.perf_counter_ns() - t0)
+    return statistics.median(best)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--calls", type=int, default=20000, help="timed single calls per library")
+    parser.add_argument("--batch", type=int, default=10000, help="N for the batch comparison")
+    parser.add_argument("--repeats", type=int, default=5, help="repeats of each batch measurement")
+    args = parser.parse_args()
+
+    rng = np.random.default_rng(2024)
+    per_call_rows = []
+    batch_rows = []
+    for name, urdf in robots():
+        robot = cfsr.Robot.from_urdf(urdf)
+        model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+        model.gravity.setZero()
+        data = model.createData()
+        qs, vs, ts = random_states(model, max(args.batch, 1000), rng)
+        # Same answer first (so the timings compare equal work).
+        for k in range(20):
+            ref = pin.aba(model, data, qs[k], vs[k], ts[k])
+            got = robot.forward_dynamics(qs[k], vs[k], ts[k])
+            assert np.max(np.abs(got - ref)) <= 1e-9 * max(1.0, np.max(np.abs(ref))), name
+
+        cfsr_ns = per_call_ns(robot.forward_dynamics, qs, vs, ts, args.calls)
+        pin_ns = per_call_ns(lambda q, v, t: pin.aba(model, data, q, v, t), qs, vs, ts, args.calls)
+        per_call_rows.append((name, robot.nv, cfsr_ns, pin_ns))
+
+        n = args.batch
+        Q, V, T = (np.ascontiguousarray(x[:n]) for x in (qs, vs, ts))
+        batch_ns = timed(lambda: robot.forward_dynamics_batch(Q, V, T), args.repeats)
+        out = robot.forward_dynamics_batch(Q, V, T)
+        loop_rows = [(Q[k], V[k], T[k]) for k in range(n)]
+
+        def cfsr_loop():
+            fd = robot.forward_dynamics
+            return [fd(q, v, t) for q, v, t in loop_rows]
+
+        def pin_loop():
+            return [pin.aba(model, data, q, v, t).copy() for q, v, t in loop_rows]
+
+        loop_ns = timed(cfsr_loop, max(1, args.repeats // 2))
+        pin_loop_ns = timed(pin_loop, max(1, args.repeats // 2))
+        assert np.array_equal(out, np.array(cfsr_loop())), "batch != loop"
+        batch_rows.append((name, n, batch_ns, loop_ns, pin_loop_ns))
+
+    cores = os.cpu_count()
+    print(f"cfsr {cfsr.__version__}, pinocchio {pin.__version__}, numpy {np.__version__}, "
+          f"Python {platform.python_version()}, {platform.machine()}, {cores} logical cores\n")
+    print("Per call, median of %d calls (Python call overhead included):\n" % args.calls)
+    print("| robot | nv | cfsr `forward_dynamics` (µs) | Pinocchio `pin.aba` (µs) | cfsr / Pinocchio |")
+    print("|---|---:|---:|---:|---:|")
+    for name, nv, c, p in per_call_rows:
+        print(f"| {name} | {nv} | {c / 1e3:.2f} | {p / 1e3:.2f} | {c / p:.2f}× |")
+    print(f"\nBatch of N states, median of {args.repeats} runs:\n")
+    print("| robot | N | `forward_dynamics_batch` (ms) | cfsr Python loop (ms) | pin.aba Python loop (ms) "
+          "| batch throughput (states/s) | batch speed-up vs cfsr loop |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for name, n, b, l, pl in batch_rows:
+        print(f"| {name} | {n} | {b / 1e6:.2f} | {l / 1e6:.2f} | {pl / 1e6:.2f} | {n / (b / 1e9):,.0f} "
+              f"| {l / b:.1f}× |")
+
+
+if __name__ == "__main__":
+    main()
