@@ -360,7 +360,7 @@ fn t17_paper_blocks_match_closed_forms_and_stay_finite() {
         assert!(rel_err(&dmat(pm.d_m()), &dm) < 1e-12, "D_m");
         // The bias split adds up, and b_T is consistent with the public equation:
         // H_T ν̇_T + b_T = Tmap⁻ᵀ tau for the ABA's ν̇.
-        let sum = &pm.c_sc_xdot + &pm.c_xi_b;
+        let sum = pm.c_sc_xdot + pm.c_xi_b;
         assert!((sum - pm.b_t).abs().max() < 1e-14);
         // Base-rotation columns of the paper's Jacobian equal FD of the FK (erratum E13):
         // Reference-rate columns: ∂x/∂(rotation vector in T axes).
@@ -371,7 +371,7 @@ fn t17_paper_blocks_match_closed_forms_and_stay_finite() {
         let f = model.frames()[frame];
         let (jv, _) = fd_point_jacobian(&model, &q, f.body, &f.placement.translation);
         let r0 = data.placements[0].rotation;
-        let fd_ref = &jv.view((0, 3), (3, 3)) * dmat(r0.transpose());
+        let fd_ref = jv.view((0, 3), (3, 3)) * dmat(r0.transpose());
         assert!(rel_err(&jt.view((0, 3), (3, 3)).into_owned(), &fd_ref) < 1e-8);
         let jb =
             dmat(base_rate_jacobian(&model, &mut data, &q, frame, BaseRates::Body).unwrap().columns(0, model.nv()));

@@ -70,7 +70,9 @@ pub fn scaled_test_tree(ls: f64, ms: f64) -> Model {
     )
     .unwrap();
     let mut m = Model::new("tree", "base", base).unwrap();
-    let specs: [(usize, JointKind, [f64; 3], [f64; 3], [f64; 3], f64); 5] = [
+    // (parent, kind, origin xyz, origin rpy, axis, mass)
+    type Spec = (usize, JointKind, [f64; 3], [f64; 3], [f64; 3], f64);
+    let specs: [Spec; 5] = [
         (0, JointKind::Revolute, [0.7, 0.2, 0.4], [0.1, -0.3, 0.2], [0.0, 0.6, 0.8], 9.0),
         (1, JointKind::Revolute, [0.6, 0.0, 0.1], [0.4, 0.1, -0.2], [1.0, 0.0, 0.0], 6.0),
         (2, JointKind::Revolute, [0.5, 0.05, 0.0], [0.0, 0.3, 0.1], [0.48, 0.6, 0.64], 4.0),
