@@ -1,6 +1,6 @@
 //! `cargo bench --bench dynamics`: ABA, CRBA and RNEA on example-robot-data's ur5 and panda
 //! (free-flyer root, zero gravity) and an ABA chain-length sweep n = 1..30. Each iteration
-//! cycles through 64 precomputed random states, as benches/pinocchio/bench.cpp does for
+//! cycles through 1000 precomputed random states, as benches/pinocchio/bench.cpp does for
 //! Pinocchio. Compare with `python3 benches/compare.py` after `benches/pinocchio/run.sh`.
 use std::hint::black_box;
 use std::path::Path;
@@ -14,7 +14,7 @@ use cfsr::core::{
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{Matrix3, Vector3};
 
-const STATES: usize = 64;
+const STATES: usize = 1000;
 
 struct State {
     q: Vec<f64>,

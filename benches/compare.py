@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Compare cfsr criterion timings with the Pinocchio C++ reference timings.
+
+Reads
+  * criterion results: median.point_estimate (ns) of new/estimates.json. A
+    benchmark is found by the "full_id" recorded in the new/benchmark.json next
+    to it (criterion writes c.bench_function("aba/ur5") to <criterion>/aba_ur5/,
+    a group "aba_chain" with parameter 7 to <criterion>/aba_chain/7/), or else
+    at <criterion>/<id>/new/estimates.json;
+  * target/pinocchio-bench.json written by benches/pinocchio/run.sh;
+
+and prints two Markdown tables (fixed-model benchmarks with their ratio
+targets, and the ABA chain-length sweep) plus a least-squares line
+ns = intercept + slope * n for each side of the sweep. Missing entries are
+shown as "—".
+
+Usage: python benches/compare.py [--criterion DIR] [--pinocchio FILE]
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+MODELS = ["ur5", "panda"]
+# Algorithm -> maximum accepted cfsr/Pinocchio time ratio.
+TARGETS = {"aba": 0.5, "crba": 0.7, "rnea": 0.5}
+CHAIN_LENGTHS = range(1, 31)
+MISSING = "—"
+
+
+def criterion_medians(criterion_dir: Path) -> dict[str, float]:
+    """Benchmark full id -> median ns, from every <dir>/new/estimates.json."""
+    if not criterion_dir.is_dir():
+        print(f"warning: {criterion_dir} not found (run cargo bench)", file=sys.stderr)
+    medians = {}
+    for estimates in criterion_dir.glob("**/new/estimates.json"):
+        info = estimates.with_name("benchmark.json")
+        if info.is_file():
+            bench_id = json.loads(info.read_text())["full_id"]
+        else:
+            bench_id = estimates.parent.parent.relative_to(criterion_dir).as_posix()
+        medians[bench_id] = json.loads(estimates.read_text())["median"]["point_estimate"]
+    return medians
+
+
+def load_pinocchio(path: Path) -> dict:
+    if not path.is_file():
+        print(f"warning: {path} not found (run benches/pinocchio/run.sh)", file=sys.stderr)
+        return {"results": {}}
+    return json.loads(path.read_text())
+
+
+def fmt_ns(x: float | None) -> str:
+    return MISSING if x is None else f"{x:.1f}"
+
+
+def ratio(cfsr: float | None, pin: float | None) -> float | None:
+    return None if cfsr is None or pin is None else cfsr / pin
+
+
+def linear_fit(points: list[tuple[int, float]]) -> tuple[float, float, float] | None:
+    """Least-squares (slope, intercept, R²) of y = intercept + slope * x."""
+    if len(points) < 2:
+        return None
+    n = len(points)
+    mean_x = sum(x for x, _ in points) / n
+    mean_y = sum(y for _, y in points) / n
+    sxx = sum((x - mean_x) ** 2 for x, _ in points)
+    sxy = sum((x - mean_x) * (y - mean_y) for x, y in points)
+    syy = sum((y - mean_y) ** 2 for _, y in points)
+    slope = sxy / sxx
+    intercept = mean_y - slope * mean_x
+    r2 = sxy * sxy / (sxx * syy) if syy > 0 else 1.0
+    return slope, intercept, r2
+
+
+def fit_line(label: str, points: list[tuple[int, float]]) -> str:
+    fit = linear_fit(points)
+    if fit is None:
+        return f"- {label}: {MISSING} (fewer than 2 points)"
+    slope, intercept, r2 = fit
+    return (
+        f"- {label}: {slope:.2f} ns/joint, intercept {intercept:.1f} ns, "
+        f"R² = {r2:.4f} ({len(points)} points)"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--criterion", type=Path, default=Path("target/criterion"),
+                        help="criterion output directory (default: target/criterion)")
+    parser.add_argument("--pinocchio", type=Path, default=Path("target/pinocchio-bench.json"),
+                        help="Pinocchio results (default: target/pinocchio-bench.json)")
+    args = parser.parse_args()
+
+    cfsr_results = criterion_medians(args.criterion)
+    pinocchio = load_pinocchio(args.pinocchio)
+    pin_results = pinocchio["results"]
+    if "pinocchio_version" in pinocchio:
+        print(f"Pinocchio {pinocchio['pinocchio_version']}, {pinocchio['compiler']}, "
+              f"`{pinocchio['flags']}`\n")
+
+    print("| benchmark | cfsr (ns) | Pinocchio C++ (ns) | ratio cfsr/Pinocchio | target |")
+    print("|---|---:|---:|---:|---:|")
+    for model in MODELS:
+        for algo, target in TARGETS.items():
+            bench_id = f"{algo}/{model}"
+            cfsr = cfsr_results.get(bench_id)
+            pin = pin_results.get(bench_id)
+            r = ratio(cfsr, pin)
+            r_cell = MISSING if r is None else f"{r:.2f} {'✓' if r <= target else '✗'}"
+            print(f"| {bench_id} | {fmt_ns(cfsr)} | {fmt_ns(pin)} | {r_cell} | ≤ {target} |")
+
+    print("\nABA chain sweep (free-flyer base + n revolute joints):\n")
+    print("| n | cfsr (ns) | Pinocchio C++ (ns) | ratio |")
+    print("|---:|---:|---:|---:|")
+    cfsr_points, pin_points = [], []
+    for n in CHAIN_LENGTHS:
+        cfsr = cfsr_results.get(f"aba_chain/{n}")
+        pin = pin_results.get(f"aba_chain/{n}")
+        if cfsr is not None:
+            cfsr_points.append((n, cfsr))
+        if pin is not None:
+            pin_points.append((n, pin))
+        r = ratio(cfsr, pin)
+        print(f"| {n} | {fmt_ns(cfsr)} | {fmt_ns(pin)} | {MISSING if r is None else f'{r:.2f}'} |")
+
+    print("\nLinear fit ns = intercept + slope * n:\n")
+    print(fit_line("cfsr", cfsr_points))
+    print(fit_line("Pinocchio C++", pin_points))
+
+
+if __name__ == "__main__":
+    main()
