@@ -24,7 +24,8 @@ pub struct Data {
     /// Placement of each body relative to its parent body (the base: relative to the
     /// reference frame). Every algorithm taking `q`.
     pub joint_placements: [Se3; MAX_BODIES],
-    /// Placement of each body relative to the reference frame. Every algorithm taking `q`.
+    /// Placement of each body relative to the reference frame. Every algorithm taking `q`
+    /// except the RNEA (and so the bias), which works in body coordinates only.
     pub placements: [Se3; MAX_BODIES],
     /// Placement of each frame relative to the reference frame. [`crate::kinematics::forward_kinematics`].
     pub frame_placements: [Se3; MAX_FRAMES],

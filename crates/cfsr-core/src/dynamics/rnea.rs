@@ -1,14 +1,15 @@
 use crate::{
     config::check_vector,
     dynamics::{write_public6, ExternalForces, RootMotion},
-    kinematics::{base_twist, update_placements},
+    kinematics::{base_twist, update_joint_placements},
     Data, Model, Result,
 };
 
 /// Recursive Newton–Euler inverse dynamics (PHYSICS.md §8.2): the generalized force
 /// `tau = H v̇ + b − Σ J_iᵀ f_i^ext` (public layout) that produces acceleration `a` at state
 /// `(q, v)`, with the reference frame moving as `root` relative to inertial space.
-/// Result in `data.tau` (first nv entries, returned).
+/// Result in `data.tau` (first nv entries, returned). Fills `data.joint_placements`,
+/// `velocities`, `accelerations` and `forces` (body coordinates), not `data.placements`.
 pub fn rnea<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -43,7 +44,7 @@ fn rnea_impl<'d>(
     root: &RootMotion,
     fext: Option<&ExternalForces>,
 ) -> Result<&'d [f64]> {
-    let base = update_placements(model, data, q)?;
+    let base = update_joint_placements(model, data, q)?;
     check_vector("v", v, model.nv())?;
     root.check()?;
     if let Some(f) = fext {

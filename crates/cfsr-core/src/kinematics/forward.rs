@@ -12,17 +12,24 @@ pub(crate) fn base_twist(v: &[f64]) -> Motion {
     Motion::new(Vector3::new(v[3], v[4], v[5]), Vector3::new(v[0], v[1], v[2]))
 }
 
+/// Validates `q` and fills `data.joint_placements` (each body relative to its parent).
+/// Returns the base placement.
+pub(crate) fn update_joint_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
+    let base = base_placement(model, q)?;
+    data.joint_placements[0] = base;
+    for (k, joint) in model.joints().iter().enumerate() {
+        data.joint_placements[k + 1] = joint.child_placement(model.joint_q(k, q));
+    }
+    Ok(base)
+}
+
 /// Validates `q` and fills `data.joint_placements` and `data.placements` (PHYSICS.md §6.1).
 /// Returns the base placement.
 pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
-    let base = base_placement(model, q)?;
-    data.joint_placements[0] = base;
+    let base = update_joint_placements(model, data, q)?;
     data.placements[0] = base;
     for (k, joint) in model.joints().iter().enumerate() {
-        let i = k + 1;
-        let local = joint.child_placement(model.joint_q(k, q));
-        data.joint_placements[i] = local;
-        data.placements[i] = data.placements[joint.parent] * local;
+        data.placements[k + 1] = data.placements[joint.parent] * data.joint_placements[k + 1];
     }
     Ok(base)
 }

@@ -75,16 +75,23 @@ impl SpatialInertia {
     #[inline]
     pub fn act(&self, placement: &Se3) -> SpatialInertia {
         let r = &placement.rotation;
-        let h_rot = r * self.first_moment;
         let t = &placement.translation;
-        let mut i = r * self.inertia_origin * r.transpose();
-        let diag = self.mass * t.norm_squared() + 2.0 * t.dot(&h_rot);
+        let h_rot = r * self.first_moment;
         let mt = t * self.mass + h_rot;
-        // −m t tᵀ − h' tᵀ − t h'ᵀ = −(m t + h') tᵀ − t h'ᵀ
-        i -= mt * t.transpose() + t * h_rot.transpose();
-        i[(0, 0)] += diag;
-        i[(1, 1)] += diag;
-        i[(2, 2)] += diag;
+        let diag = self.mass * t.norm_squared() + 2.0 * t.dot(&h_rot);
+        // R I_O Rᵀ is symmetric: form I_O Rᵀ, then only the lower triangle of R (I_O Rᵀ).
+        let irt = self.inertia_origin * r.transpose();
+        let mut i = Matrix3::zeros();
+        for a in 0..3 {
+            for b in 0..=a {
+                let rot = r[(a, 0)] * irt[(0, b)] + r[(a, 1)] * irt[(1, b)] + r[(a, 2)] * irt[(2, b)];
+                // −(m t + h') tᵀ − t h'ᵀ, symmetrised (the sum is symmetric).
+                let shift = mt[a] * t[b] + t[a] * h_rot[b];
+                let value = rot - shift + if a == b { diag } else { 0.0 };
+                i[(a, b)] = value;
+                i[(b, a)] = value;
+            }
+        }
         SpatialInertia { mass: self.mass, first_moment: h_rot + t * self.mass, inertia_origin: i }
     }
 
