@@ -4,5 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 benches/pinocchio/run.sh
-cargo bench --bench dynamics --locked
-.venv/bin/python benches/compare.py | tee target/bench-table.md
+# Same code-generation footing as the Pinocchio side (-march=native); a separate target dir
+# keeps the portable build untouched.
+RUSTFLAGS="-C target-cpu=native" cargo bench --bench dynamics --locked --target-dir target/native
+.venv/bin/python benches/compare.py --criterion target/native/criterion | tee target/bench-table.md

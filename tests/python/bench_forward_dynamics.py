@@ -28,18 +28,15 @@ import pinocchio as pin
 import cfsr
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO_ROOT / "tests" / "fixtures"))
+from gen_pinocchio import example_robot_data_dir, load_model, random_configuration  # noqa: E402
 
-
-def _example_robot_data_dir():
-    for entry in map(Path, sys.path):
-        robots = entry / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if robots.is_dir():
-            return robots
-    return None
+# Range drawn for a one-coordinate joint without finite limits (gen_pinocchio.py refuses those).
+UNLIMITED_RANGE = (-np.pi, np.pi)
 
 
 def robots():
-    erd = _example_robot_data_dir()
+    erd = example_robot_data_dir()
     out = []
     if erd is not None:
         out.append(("ur5", erd / "ur_description/urdf/ur5_robot.urdf"))
@@ -51,21 +48,7 @@ def robots():
 def random_states(model, n, rng):
     qs = np.empty((n, model.nq))
     for k in range(n):
-        q = np.empty(model.nq)
-        q[0:3] = rng.uniform(-2.0, 2.0, 3)
-        quat = rng.normal(size=4)
-        q[3:7] = quat / np.linalg.norm(quat)
-        for joint in model.joints[2:]:
-            i = joint.idx_q
-            if joint.nq == 2:
-                theta = rng.uniform(-np.pi, np.pi)
-                q[i : i + 2] = np.cos(theta), np.sin(theta)
-            else:
-                lo, hi = model.lowerPositionLimit[i], model.upperPositionLimit[i]
-                if not (np.isfinite(lo) and np.isfinite(hi)):
-                    lo, hi = -np.pi, np.pi
-                q[i] = rng.uniform(lo, hi)
-        qs[k] = q
+        qs[k] = random_configuration(model, rng, UNLIMITED_RANGE)
     return qs, rng.normal(size=(n, model.nv)), rng.normal(size=(n, model.nv))
 
 
@@ -106,8 +89,7 @@ def main():
     batch_rows = []
     for name, urdf in robots():
         robot = cfsr.Robot.from_urdf(urdf)
-        model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
-        model.gravity.setZero()
+        model = load_model(urdf)
         data = model.createData()
         qs, vs, ts = random_states(model, max(args.batch, 1000), rng)
         # Same answer first (so the timings compare equal work).

@@ -22,21 +22,22 @@ import cfsr
 pin = pytest.importorskip("pinocchio")
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-URDF_DIR = REPO_ROOT / "tests" / "fixtures" / "urdf"
+sys.path.insert(0, str(REPO_ROOT / "tests" / "fixtures"))
+from gen_pinocchio import (  # noqa: E402
+    URDF_DIR,
+    body_names,
+    example_robot_data_dir,
+    load_model,
+    random_configuration,
+    random_state,
+)
+
 RTOL = 1e-9
 N_STATES = 6
+# Range drawn for a one-coordinate joint without finite limits (gen_pinocchio.py refuses those).
+UNLIMITED_RANGE = (-np.pi, np.pi)
 
-
-def _example_robot_data_dir():
-    """example-robot-data's robots/ directory next to the Python packages, or None."""
-    for entry in map(Path, sys.path):
-        robots = entry / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if robots.is_dir():
-            return robots
-    return None
-
-
-_ERD = _example_robot_data_dir()
+_ERD = example_robot_data_dir()
 
 
 def _erd(subpath):
@@ -67,39 +68,6 @@ def assert_close(actual, reference, what=""):
     assert err <= RTOL * scale, f"{what}: max error {err:.3e} > {RTOL:.0e} * {scale:.3e}"
 
 
-def pin_body_names(model):
-    """Link of each Pinocchio joint's body (index 0 = free-flyer base), as gen_pinocchio.py."""
-    names = []
-    for j in range(1, model.njoints):
-        joint_frame = model.getFrameId(model.names[j], pin.JOINT)
-        attached = [
-            f.name
-            for f in model.frames
-            if f.type == pin.BODY and f.parentJoint == j and f.parentFrame == joint_frame
-        ]
-        assert len(attached) == 1, f"joint {model.names[j]}: bodies {attached}"
-        names.append(attached[0])
-    return names
-
-
-def random_q(model, rng):
-    q = np.empty(model.nq)
-    q[0:3] = rng.uniform(-2.0, 2.0, 3)
-    quat = rng.normal(size=4)
-    q[3:7] = quat / np.linalg.norm(quat)
-    for joint in model.joints[2:]:
-        i = joint.idx_q
-        if joint.nq == 2 and joint.nv == 1:  # continuous: (cos, sin)
-            theta = rng.uniform(-np.pi, np.pi)
-            q[i : i + 2] = np.cos(theta), np.sin(theta)
-        else:
-            lo, hi = model.lowerPositionLimit[i], model.upperPositionLimit[i]
-            if not (np.isfinite(lo) and np.isfinite(hi)):
-                lo, hi = -np.pi, np.pi
-            q[i] = rng.uniform(lo, hi)
-    return q
-
-
 def pin_fext(rows):
     fext = pin.StdVec_Force()
     fext.append(pin.Force.Zero())  # universe
@@ -113,17 +81,11 @@ class Case:
         self.urdf = urdf
         self.frames = frames
         self.robot = cfsr.Robot.from_urdf(urdf)
-        self.model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
-        self.model.gravity.setZero()
+        self.model = load_model(urdf)
         self.data = self.model.createData()
         rng = np.random.default_rng(seed)
-        nv = self.model.nv
-        self.states = []
-        for _ in range(N_STATES):
-            q = random_q(self.model, rng)
-            v, a, tau = rng.normal(size=nv), rng.normal(size=nv), rng.normal(size=nv)
-            fext = rng.normal(size=(self.model.njoints - 1, 6))
-            self.states.append((q, v, a, tau, fext))
+        # (q, v, a, tau, fext) per state
+        self.states = [random_state(self.model, rng, UNLIMITED_RANGE) for _ in range(N_STATES)]
 
 
 _CACHE = {}
@@ -150,7 +112,7 @@ def test_structure_matches_pinocchio(case):
     assert robot.n_joints == model.njoints - 2
     assert robot.n_bodies == model.njoints - 1
     assert robot.joint_names == list(model.names)[2:]
-    assert robot.body_names == pin_body_names(model)
+    assert robot.body_names == body_names(model)
     pin_links = sorted(f.name for f in model.frames if f.type == pin.BODY)
     assert sorted(robot.frame_names) == pin_links
     assert robot.total_mass == pytest.approx(sum(i.mass for i in model.inertias), rel=1e-12)
@@ -324,7 +286,7 @@ def test_batch_equals_loop(case):
     robot = case.robot
     rng = np.random.default_rng(99)
     n = 97  # not a multiple of the worker count
-    qs = np.array([random_q(case.model, rng) for _ in range(n)])
+    qs = np.array([random_configuration(case.model, rng, UNLIMITED_RANGE) for _ in range(n)])
     vs = rng.normal(size=(n, robot.nv))
     ts = rng.normal(size=(n, robot.nv))
     fd = robot.forward_dynamics_batch(qs, vs, ts)
@@ -354,12 +316,18 @@ def test_batch_edge_cases():
     assert np.array_equal(out, np.tile(robot.forward_dynamics(q, np.zeros(nv), np.ones(nv)), (big, 1)))
 
 
-def test_threads_share_a_robot():
+def _default_robot_state(seed, tau_value):
+    """(robot, q, v, tau, forward_dynamics(q, v, tau)) of the default robot at
+    ``random_configuration(seed)``, v = linspace(-1, 1) and a constant tau."""
     robot = cfsr.Robot.default()
-    q = robot.random_configuration(5)
+    q = robot.random_configuration(seed)
     v = np.linspace(-1, 1, robot.nv)
-    tau = np.ones(robot.nv)
-    expected = robot.forward_dynamics(q, v, tau)
+    tau = np.full(robot.nv, tau_value)
+    return robot, q, v, tau, robot.forward_dynamics(q, v, tau)
+
+
+def test_threads_share_a_robot():
+    robot, q, v, tau, expected = _default_robot_state(5, 1.0)
     batch_expected = robot.forward_dynamics_batch(np.tile(q, (200, 1)), np.tile(v, (200, 1)), np.tile(tau, (200, 1)))
     errors = []
 
@@ -418,11 +386,7 @@ def test_neutral_and_random_configuration():
 
 
 def test_input_conversions():
-    robot = cfsr.Robot.default()
-    q = robot.random_configuration(2)
-    v = np.linspace(-1, 1, robot.nv)
-    tau = np.zeros(robot.nv)
-    ref = robot.forward_dynamics(q, v, tau)
+    robot, q, v, tau, ref = _default_robot_state(2, 0.0)
     assert np.array_equal(robot.forward_dynamics(q.tolist(), v.tolist(), tau.tolist()), ref)
     assert np.array_equal(robot.forward_dynamics(tuple(q), v, np.zeros(robot.nv, dtype=np.int64)), ref)
     strided = np.zeros(2 * robot.nv)

@@ -157,6 +157,16 @@ fn batch_error(what: &str, (row, e): (usize, cfsr_core::Error)) -> PyErr {
     PyValueError::new_err(format!("{what}: row {row}: {e}"))
 }
 
+/// `parallel_rows(n, out_cols, f)` with the GIL released; a failing row becomes a
+/// `ValueError` naming `method` and the row.
+fn detached_rows<F>(py: Python<'_>, method: &str, n: usize, out_cols: usize, f: F) -> PyResult<Vec<f64>>
+where
+    F: Fn(&mut Data, usize, &mut [f64]) -> cfsr_core::Result<()> + Sync,
+{
+    let f = &f;
+    py.detach(move || parallel_rows(n, out_cols, f)).map_err(|e| batch_error(method, e))
+}
+
 #[pymethods]
 impl Robot {
     /// Loads a URDF file on a free-flying base (Pinocchio's
@@ -368,17 +378,9 @@ impl Robot {
         tau: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut q_buf = [0.0; MAX_NQ];
-        let q = vector(q, "q", self.nq(), &mut q_buf)?;
-        let mut v_buf = [0.0; MAX_NV];
-        let v = vector(v, "v", self.nv(), &mut v_buf)?;
-        let mut tau_buf = [0.0; MAX_NV];
-        let tau = vector(tau, "tau", self.nv(), &mut tau_buf)?;
-        let fext = self.external_forces(f_ext)?;
-        let mut data = self.data();
-        let a = dynamics::aba(&self.model, &mut data, q, v, tau, &RootMotion::INERTIAL, fext.as_deref())
-            .map_err(core_err)?;
-        Ok(array1(py, a))
+        self.state_call(py, q, v, (tau, "tau"), f_ext, |model, data, q, v, tau, fext| {
+            dynamics::aba(model, data, q, v, tau, &RootMotion::INERTIAL, fext)
+        })
     }
 
     /// Inverse dynamics (nv,): the generalized force tau = H(q) a + b(q, v) - sum_i J_i^T
@@ -393,17 +395,9 @@ impl Robot {
         a: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut q_buf = [0.0; MAX_NQ];
-        let q = vector(q, "q", self.nq(), &mut q_buf)?;
-        let mut v_buf = [0.0; MAX_NV];
-        let v = vector(v, "v", self.nv(), &mut v_buf)?;
-        let mut a_buf = [0.0; MAX_NV];
-        let a = vector(a, "a", self.nv(), &mut a_buf)?;
-        let fext = self.external_forces(f_ext)?;
-        let mut data = self.data();
-        let tau = dynamics::rnea(&self.model, &mut data, q, v, a, &RootMotion::INERTIAL, fext.as_deref())
-            .map_err(core_err)?;
-        Ok(array1(py, tau))
+        self.state_call(py, q, v, (a, "a"), f_ext, |model, data, q, v, a, fext| {
+            dynamics::rnea(model, data, q, v, a, &RootMotion::INERTIAL, fext)
+        })
     }
 
     /// System centre of mass (3,) in the reference frame (m).
@@ -591,31 +585,9 @@ impl Robot {
         V: &Bound<'py, PyAny>,
         TAU: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (nq, nv) = (self.nq(), self.nv());
-        let qm = matrix(Q, "Q", None, nq)?;
-        let n = qm.rows;
-        let vm = matrix(V, "V", Some(n), nv)?;
-        let tm = matrix(TAU, "TAU", Some(n), nv)?;
-        let (qs, vs, ts) = (qm.as_slice(), vm.as_slice(), tm.as_slice());
-        let model: &Model = &self.model;
-        let out = py
-            .detach(|| {
-                parallel_rows(n, nv, |data, i, row| {
-                    let a = dynamics::aba(
-                        model,
-                        data,
-                        row_of(qs, i, nq),
-                        row_of(vs, i, nv),
-                        row_of(ts, i, nv),
-                        &RootMotion::INERTIAL,
-                        None,
-                    )?;
-                    row.copy_from_slice(a);
-                    Ok(())
-                })
-            })
-            .map_err(|e| batch_error("forward_dynamics_batch", e))?;
-        Ok(array2_from_vec(py, n, nv, out))
+        self.state_batch(py, "forward_dynamics_batch", Q, V, (TAU, "TAU"), |model, data, q, v, tau| {
+            dynamics::aba(model, data, q, v, tau, &RootMotion::INERTIAL, None)
+        })
     }
 
     /// ``inverse_dynamics`` for N states at once (N, nv): ``Q`` (N, nq), ``V`` and ``A``
@@ -630,31 +602,9 @@ impl Robot {
         V: &Bound<'py, PyAny>,
         A: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (nq, nv) = (self.nq(), self.nv());
-        let qm = matrix(Q, "Q", None, nq)?;
-        let n = qm.rows;
-        let vm = matrix(V, "V", Some(n), nv)?;
-        let am = matrix(A, "A", Some(n), nv)?;
-        let (qs, vs, as_) = (qm.as_slice(), vm.as_slice(), am.as_slice());
-        let model: &Model = &self.model;
-        let out = py
-            .detach(|| {
-                parallel_rows(n, nv, |data, i, row| {
-                    let t = dynamics::rnea(
-                        model,
-                        data,
-                        row_of(qs, i, nq),
-                        row_of(vs, i, nv),
-                        row_of(as_, i, nv),
-                        &RootMotion::INERTIAL,
-                        None,
-                    )?;
-                    row.copy_from_slice(t);
-                    Ok(())
-                })
-            })
-            .map_err(|e| batch_error("inverse_dynamics_batch", e))?;
-        Ok(array2_from_vec(py, n, nv, out))
+        self.state_batch(py, "inverse_dynamics_batch", Q, V, (A, "A"), |model, data, q, v, a| {
+            dynamics::rnea(model, data, q, v, a, &RootMotion::INERTIAL, None)
+        })
     }
 
     /// ``mass_matrix`` for N configurations at once (N, nv, nv) from ``Q`` (N, nq). Releases
@@ -667,24 +617,84 @@ impl Robot {
         let n = qm.rows;
         let qs = qm.as_slice();
         let model: &Model = &self.model;
-        let out = py
-            .detach(|| {
-                parallel_rows(n, nv * nv, |data, i, block| {
-                    let h = dynamics::crba(model, data, row_of(qs, i, nq))?;
-                    for (r, row) in block.chunks_exact_mut(nv).enumerate() {
-                        for (c, x) in row.iter_mut().enumerate() {
-                            *x = h[(r, c)];
-                        }
-                    }
-                    Ok(())
-                })
-            })
-            .map_err(|e| batch_error("mass_matrix_batch", e))?;
+        let out = detached_rows(py, "mass_matrix_batch", n, nv * nv, |data, i, block| {
+            let h = dynamics::crba(model, data, row_of(qs, i, nq))?;
+            for (r, row) in block.chunks_exact_mut(nv).enumerate() {
+                for (c, x) in row.iter_mut().enumerate() {
+                    *x = h[(r, c)];
+                }
+            }
+            Ok(())
+        })?;
         Ok(array3_from_vec(py, n, nv, out))
     }
 }
 
 impl Robot {
+    /// Shared body of the single-state `(q, v, x, f_ext)` -> (nv,) methods: checks `q` (nq,),
+    /// `v` and `x` (nv,) (`x.1` names `x` in errors) and `f_ext`, then returns
+    /// `f(model, data, q, v, x, f_ext)` evaluated on the shared workspace.
+    fn state_call<'py, F>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        x: (&Bound<'py, PyAny>, &str),
+        f_ext: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>>
+    where
+        F: for<'d> FnOnce(
+            &Model,
+            &'d mut Data,
+            &[f64],
+            &[f64],
+            &[f64],
+            Option<&ExternalForces>,
+        ) -> cfsr_core::Result<&'d [f64]>,
+    {
+        let mut q_buf = [0.0; MAX_NQ];
+        let q = vector(q, "q", self.nq(), &mut q_buf)?;
+        let mut v_buf = [0.0; MAX_NV];
+        let v = vector(v, "v", self.nv(), &mut v_buf)?;
+        let mut x_buf = [0.0; MAX_NV];
+        let x = vector(x.0, x.1, self.nv(), &mut x_buf)?;
+        let fext = self.external_forces(f_ext)?;
+        let mut data = self.data();
+        let out = f(&self.model, &mut data, q, v, x, fext.as_deref()).map_err(core_err)?;
+        Ok(array1(py, out))
+    }
+
+    /// Shared body of the `(Q, V, X)` -> (N, nv) batch methods: checks `Q` (N, nq) and `V`,
+    /// `X` (N, nv) (`x.1` names `X` in errors), then fills row `i` of the result with
+    /// `f(model, data, q_i, v_i, x_i)` with the GIL released, parallel over rows (see
+    /// `detached_rows`).
+    fn state_batch<'py, F>(
+        &self,
+        py: Python<'py>,
+        method: &str,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        x: (&Bound<'py, PyAny>, &str),
+        f: F,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>>
+    where
+        F: for<'d> Fn(&Model, &'d mut Data, &[f64], &[f64], &[f64]) -> cfsr_core::Result<&'d [f64]> + Sync,
+    {
+        let (nq, nv) = (self.nq(), self.nv());
+        let qm = matrix(q, "Q", None, nq)?;
+        let n = qm.rows;
+        let vm = matrix(v, "V", Some(n), nv)?;
+        let xm = matrix(x.0, x.1, Some(n), nv)?;
+        let (qs, vs, xs) = (qm.as_slice(), vm.as_slice(), xm.as_slice());
+        let model: &Model = &self.model;
+        let out = detached_rows(py, method, n, nv, |data, i, row| {
+            row.copy_from_slice(f(model, data, row_of(qs, i, nq), row_of(vs, i, nv), row_of(xs, i, nv))?);
+            Ok(())
+        })?;
+        Ok(array2_from_vec(py, n, nv, out))
+    }
+
     fn position_limits(&self, upper: bool) -> Vec<f64> {
         let inf = if upper { f64::INFINITY } else { f64::NEG_INFINITY };
         let mut out = vec![inf; self.nq()];
