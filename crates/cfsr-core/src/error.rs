@@ -43,6 +43,8 @@ pub enum Error {
     DuplicateName { name: Name },
     /// A name is longer than [`crate::NAME_CAPACITY`] bytes.
     NameTooLong { len: usize },
+    /// Orbital elements out of range (a ≤ 0, e outside [0, 1) or μ ≤ 0).
+    InvalidOrbit,
     /// A matrix that must be positive definite is not (numerically): `what` names it.
     NotPositiveDefinite { what: &'static str },
 }
@@ -115,6 +117,7 @@ impl fmt::Display for Error {
             Error::NameTooLong { len } => {
                 write!(f, "name of {len} bytes is longer than the {} bytes cfsr-core stores", crate::NAME_CAPACITY)
             }
+            Error::InvalidOrbit => f.write_str("orbital elements out of range: need a > 0, 0 <= e < 1 and mu > 0"),
             Error::NotPositiveDefinite { what } => write!(f, "{what} is not positive definite"),
         }
     }

@@ -8,10 +8,12 @@ use cfsr_core::{
         aba, bias_forces, centroidal_momentum_matrix, coriolis_matrix, crba, generalized_jacobian, kinetic_energy,
         momentum, rnea, ExternalForces, RootMotion,
     },
+    integrate::rk4_step,
     kinematics::{
         base_rate_jacobian, body_com_jacobian, center_of_mass, com_jacobian, frame_acceleration_drift, frame_jacobian,
         frame_velocity, BaseRates, ReferenceFrame,
     },
+    orbit::{Environment, RelativeGravity, TargetOrbit},
     report::{paper_model, PaperModel},
     robots::default_servicer,
     Data,
@@ -71,6 +73,17 @@ fn dynamics_calls_allocate_nothing() {
     generalized_jacobian(&model, &mut data, q, ee).unwrap();
     paper_model(&model, &mut data, q, v, &mut paper).unwrap();
     integrate(&model, q, v, 0.01, &mut q_next[..nq]).unwrap();
+    let env = Environment {
+        orbit: TargetOrbit::circular(6.878e6).unwrap(),
+        relative_gravity: RelativeGravity::Nonlinear,
+        gravity_gradient: true,
+    };
+    let mut v_next = [0.0; cfsr_core::MAX_NV];
+    let hold = |_: f64, _: &[f64], _: &[f64], out: &mut [f64]| {
+        out.copy_from_slice(tau);
+        Ok(())
+    };
+    rk4_step(&model, &mut data, Some(&env), 0.0, 0.01, q, v, hold, &mut q_next[..nq], &mut v_next[..nv]).unwrap();
     // Error paths allocate nothing either.
     assert!(aba(&model, &mut data, &q[..nq - 1], v, tau, &root, None).is_err());
     let after = ALLOCATIONS.load(Ordering::SeqCst);

@@ -1,0 +1,94 @@
+use super::{configuration_rate, normalize_configuration};
+use crate::{
+    config::check_vector,
+    dynamics::{aba, ExternalForces, RootMotion},
+    kinematics::forward_kinematics,
+    orbit::Environment,
+    Data, Error, Model, Result, MAX_NQ, MAX_NV,
+};
+
+/// One fixed-step classical RK4 step of the equations of motion (PHYSICS.md §11) on
+/// `x = (q, v)`, from time `t` to `t + h`, into `q_next`, `v_next`.
+///
+/// `environment`: the orbital environment (`None`: inertial reference frame, free space).
+/// `control(t, q, v, tau)` writes the generalized force (public layout) and is evaluated at
+/// every stage time; a zero-order hold is a closure that ignores its arguments. Inside the
+/// stages `R` is built from `Q/|Q|`; after the step the quaternion (and every continuous
+/// joint's `(cos, sin)` pair) is projected back to unit norm.
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_step<C>(
+    model: &Model,
+    data: &mut Data,
+    environment: Option<&Environment>,
+    t: f64,
+    h: f64,
+    q: &[f64],
+    v: &[f64],
+    mut control: C,
+    q_next: &mut [f64],
+    v_next: &mut [f64],
+) -> Result<()>
+where
+    C: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
+{
+    let (nq, nv) = (model.nq(), model.nv());
+    check_vector("q", q, nq)?;
+    check_vector("v", v, nv)?;
+    check_vector("t, h", &[t, h], 2)?;
+    for (what, x, n) in [("q_next", &*q_next, nq), ("v_next", &*v_next, nv)] {
+        if x.len() != n {
+            return Err(Error::WrongLength { what, expected: n, got: x.len() });
+        }
+    }
+    let mut qd = [[0.0; MAX_NQ]; 4];
+    let mut vd = [[0.0; MAX_NV]; 4];
+    let mut qs = [0.0; MAX_NQ];
+    let mut vs = [0.0; MAX_NV];
+    let stages = [(0.0, 0.0), (0.5, 0.5), (0.5, 0.5), (1.0, 1.0)];
+    for (s, &(c, a)) in stages.iter().enumerate() {
+        for i in 0..nq {
+            qs[i] = q[i] + if s == 0 { 0.0 } else { a * h * qd[s - 1][i] };
+        }
+        for i in 0..nv {
+            vs[i] = v[i] + if s == 0 { 0.0 } else { a * h * vd[s - 1][i] };
+        }
+        let (qs_used, vs_used) = (&mut qs[..nq], &vs[..nv]);
+        configuration_rate(model, qs_used, vs_used, &mut qd[s][..nq])?;
+        normalize_configuration(model, qs_used)?;
+        let accel = derivative(model, data, environment, t + c * h, qs_used, vs_used, &mut control)?;
+        vd[s][..nv].copy_from_slice(accel);
+    }
+    for i in 0..nq {
+        q_next[i] = q[i] + h / 6.0 * (qd[0][i] + 2.0 * qd[1][i] + 2.0 * qd[2][i] + qd[3][i]);
+    }
+    for i in 0..nv {
+        v_next[i] = v[i] + h / 6.0 * (vd[0][i] + 2.0 * vd[1][i] + 2.0 * vd[2][i] + vd[3][i]);
+    }
+    normalize_configuration(model, q_next)
+}
+
+/// `v̇` at one stage: environment forces at `t`, the control, then the ABA.
+fn derivative<'d, C>(
+    model: &Model,
+    data: &'d mut Data,
+    environment: Option<&Environment>,
+    t: f64,
+    q: &[f64],
+    v: &[f64],
+    control: &mut C,
+) -> Result<&'d [f64]>
+where
+    C: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
+{
+    let mut tau = [0.0; MAX_NV];
+    control(t, q, v, &mut tau[..model.nv()])?;
+    match environment {
+        None => aba(model, data, q, v, &tau[..model.nv()], &RootMotion::INERTIAL, None),
+        Some(env) => {
+            forward_kinematics(model, data, q)?;
+            let mut fext = ExternalForces::zero();
+            let root = env.forces(model, data, t, &mut fext)?;
+            aba(model, data, q, v, &tau[..model.nv()], &root, Some(&fext))
+        }
+    }
+}

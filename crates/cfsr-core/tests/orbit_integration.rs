@@ -1,0 +1,211 @@
+//! Orbital environment and RK4 integration: PHYSICS.md §12 tests T6, T7, T8, T9, T14 and the
+//! LVLH rates of a Keplerian target against finite differences (T18 without perturbations).
+mod common;
+
+use cfsr_core::{
+    dynamics::{crba, momentum},
+    integrate::rk4_step,
+    kinematics::{center_of_mass, forward_kinematics},
+    orbit::{
+        differential_gravity, gravity_gradient_torque, Environment, KeplerianElements, RelativeGravity, TargetOrbit,
+        EARTH_MU, EARTH_RADIUS,
+    },
+    Body, Data, Model, Name, Result,
+};
+use common::{dmat, dvec, random_state, test_tree, Rng};
+use nalgebra::{Matrix3, Vector3};
+
+fn zero_control(_: f64, _: &[f64], _: &[f64], tau: &mut [f64]) -> Result<()> {
+    tau.fill(0.0);
+    Ok(())
+}
+
+/// Runs `steps` RK4 steps; returns the final state.
+fn run(
+    model: &Model,
+    env: Option<&Environment>,
+    q0: &[f64],
+    v0: &[f64],
+    h: f64,
+    steps: usize,
+    mut each: impl FnMut(f64, &[f64], &[f64]),
+) -> (Vec<f64>, Vec<f64>) {
+    let mut data = Box::new(Data::new());
+    let (mut q, mut v) = (q0.to_vec(), v0.to_vec());
+    let (mut qn, mut vn) = (q.clone(), v.clone());
+    for k in 0..steps {
+        rk4_step(model, &mut data, env, k as f64 * h, h, &q, &v, zero_control, &mut qn, &mut vn).unwrap();
+        std::mem::swap(&mut q, &mut qn);
+        std::mem::swap(&mut v, &mut vn);
+        each((k + 1) as f64 * h, &q, &v);
+    }
+    (q, v)
+}
+
+fn leo() -> TargetOrbit {
+    TargetOrbit::circular(EARTH_RADIUS + 500e3).unwrap()
+}
+
+#[test]
+fn t8_single_body_follows_clohessy_wiltshire() {
+    let body = Body::new(
+        &Name::new("chaser").unwrap(),
+        300.0,
+        Vector3::zeros(),
+        Matrix3::from_diagonal(&Vector3::new(50.0, 60.0, 70.0)),
+    )
+    .unwrap();
+    let model = Model::new("chaser", "chaser", body).unwrap();
+    let env = Environment { orbit: leo(), relative_gravity: RelativeGravity::Linear, gravity_gradient: false };
+    let n = env.orbit.mean_motion();
+    let (x0, y0, z0, u0, v0, w0) = (10.0, -5.0, 3.0, 0.01, -0.02, 0.005);
+    let q0 = [x0, y0, z0, 0.0, 0.0, 0.0, 1.0];
+    let vel = [u0, v0, w0, 0.0, 0.0, 0.0];
+    let h = 0.1;
+    let mut worst: f64 = 0.0;
+    run(&model, Some(&env), &q0, &vel, h, 6000, |t, q, _| {
+        let (s, c) = (n * t).sin_cos();
+        let x = (4.0 - 3.0 * c) * x0 + s / n * u0 + 2.0 / n * (1.0 - c) * v0;
+        let y = 6.0 * (s - n * t) * x0 + y0 - 2.0 / n * (1.0 - c) * u0 + (4.0 * s - 3.0 * n * t) / n * v0;
+        let z = c * z0 + s / n * w0;
+        worst = worst.max((Vector3::new(q[0], q[1], q[2]) - Vector3::new(x, y, z)).norm());
+    });
+    assert!(worst < 1e-7, "max deviation from CW {worst:e} m");
+}
+
+#[test]
+fn t9_rk4_is_fourth_order_and_keeps_unit_quaternions() {
+    let model = test_tree();
+    let (q0, v0) = random_state(&model, 900);
+    let reference = run(&model, None, &q0, &v0, 0.00125, 1600, |_, _, _| {}).0;
+    let mut errors = vec![];
+    for h in [0.04, 0.02, 0.01] {
+        let steps = (2.0 / h) as usize;
+        let q = run(&model, None, &q0, &v0, h, steps, |_, q, _| {
+            let norm = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
+            assert!((norm - 1.0).abs() < 1e-14);
+        })
+        .0;
+        errors.push(q.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
+    }
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((14.0..=18.0).contains(&ratio), "error ratio {ratio} ({errors:?})");
+    }
+}
+
+#[test]
+fn t6_free_floating_conserves_momentum_and_energy() {
+    // P, L about the system CoM (L_ξ) and kinetic energy, zero input, no orbit, h = 5 ms, 20 s.
+    let model = test_tree();
+    let (q0, v0) = random_state(&model, 901);
+    let mut data = Box::new(Data::new());
+    let l_com = |data: &mut Data, q: &[f64], v: &[f64]| {
+        let com = center_of_mass(&model, data, q).unwrap();
+        let h = momentum(&model, data, q, v).unwrap();
+        (h.linear, h.moment_about(&com))
+    };
+    let (p0, l0) = l_com(&mut data, &q0, &v0);
+    let e0 = cfsr_core::dynamics::kinetic_energy(&model, &mut data, &q0, &v0).unwrap();
+    let (mut dp, mut dl, mut de): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    run(&model, None, &q0, &v0, 0.005, 4000, |_, q, v| {
+        let (p, l) = l_com(&mut data, q, v);
+        let e = cfsr_core::dynamics::kinetic_energy(&model, &mut data, q, v).unwrap();
+        dp = dp.max((p - p0).norm() / p0.norm());
+        dl = dl.max((l - l0).norm() / l0.norm());
+        de = de.max((e - e0).abs() / e0);
+    });
+    assert!(dp < 1e-10 && dl < 1e-10 && de < 1e-10, "P {dp:e}, L {dl:e}, E {de:e}");
+}
+
+#[test]
+fn t7_jacobi_integral_is_conserved_on_a_circular_orbit() {
+    let model = test_tree();
+    let env = Environment { orbit: leo(), relative_gravity: RelativeGravity::Linear, gravity_gradient: true };
+    let n = env.orbit.mean_motion();
+    let (mut q0, mut v0) = random_state(&model, 902);
+    q0[..3].copy_from_slice(&[4.0, -3.0, 2.0]);
+    v0.iter_mut().for_each(|x| *x *= 0.1);
+    let mut data = Box::new(Data::new());
+    let mut jacobi = |q: &[f64], v: &[f64]| -> (f64, f64) {
+        let h = dmat(crba(&model, &mut data, q).unwrap());
+        let vv = dvec(v);
+        let kinetic = 0.5 * (vv.transpose() * &h * &vv)[0];
+        forward_kinematics(&model, &mut data, q).unwrap();
+        let mut potential = 0.0;
+        for (i, b) in model.bodies().iter().enumerate() {
+            let pl = data.placements[i];
+            let c = pl.act_point(&b.com());
+            let inertia = pl.rotation * b.inertia_com() * pl.rotation.transpose();
+            potential += b.mass() * n * n * (-1.5 * c.x * c.x + 0.5 * c.z * c.z);
+            potential += 0.5 * n * n * (3.0 * inertia[(0, 0)] - inertia[(2, 2)]);
+        }
+        (kinetic + potential, kinetic)
+    };
+    let (j0, k0) = jacobi(&q0, &v0);
+    let (mut drift, mut k_min, mut k_max): (f64, f64, f64) = (0.0, k0, k0);
+    let (model2, env2) = (model.clone(), env);
+    run(&model2, Some(&env2), &q0, &v0, 0.1, 6000, |_, q, v| {
+        let (j, k) = jacobi(q, v);
+        drift = drift.max((j - j0).abs());
+        k_min = k_min.min(k);
+        k_max = k_max.max(k);
+    });
+    let variation = k_max - k_min;
+    assert!(variation > 1e-6, "kinetic energy barely varied: {variation:e} J");
+    assert!(drift < 1e-8 * variation, "Jacobi drift {drift:e} J vs kinetic variation {variation:e} J");
+}
+
+#[test]
+fn t14_gravity_gradient_matches_point_cloud_sum() {
+    let mut rng = Rng(14);
+    let r_com = Vector3::new(EARTH_RADIUS + 500e3, 1.2e5, -3.0e4);
+    let mut points = vec![];
+    for _ in 0..4000 {
+        let p = Vector3::new(rng.symmetric(1.5), rng.symmetric(0.8), rng.symmetric(0.5));
+        points.push((1.0 + rng.uniform(), p));
+    }
+    let mass: f64 = points.iter().map(|(m, _)| m).sum();
+    let com: Vector3<f64> = points.iter().map(|(m, p)| p * *m).sum::<Vector3<f64>>() / mass;
+    let mut inertia = Matrix3::zeros();
+    let mut exact = Vector3::zeros();
+    for (m, p) in &points {
+        let rho = p - com;
+        inertia += (Matrix3::identity() * rho.norm_squared() - rho * rho.transpose()) * *m;
+        // Moment about the CoM of the point's gravity, with the uniform part (which has no
+        // moment about the CoM) removed to keep precision.
+        exact += rho.cross(&(differential_gravity(EARTH_MU, &r_com, &rho) * *m));
+    }
+    let formula = gravity_gradient_torque(EARTH_MU, &r_com, &inertia);
+    assert!((formula - exact).norm() / exact.norm() < 1e-6, "{formula:?} vs {exact:?}");
+}
+
+#[test]
+fn lvlh_rates_of_an_eccentric_target_equal_finite_differences() {
+    let orbit = TargetOrbit::keplerian(
+        KeplerianElements {
+            semi_major_axis: 7.2e6,
+            eccentricity: 0.1,
+            inclination: 0.9,
+            raan: 0.4,
+            argument_of_periapsis: 1.1,
+            true_anomaly: 0.3,
+        },
+        EARTH_MU,
+    )
+    .unwrap();
+    for t in [0.0, 700.0, 2500.0] {
+        let s = orbit.state(t);
+        let dt = 1e-2;
+        let (p, m) = (orbit.state(t + dt), orbit.state(t - dt));
+        let cdot = (p.lvlh_to_eci - m.lvlh_to_eci) / (2.0 * dt);
+        let w = s.lvlh_to_eci.transpose() * cdot;
+        let omega_fd = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+        assert!((omega_fd - s.omega).norm() < 1e-7 * s.omega.norm(), "{omega_fd:?} vs {:?}", s.omega);
+        let omega_dot_fd = (p.omega - m.omega) / (2.0 * dt);
+        assert!((omega_dot_fd - s.omega_dot).norm() < 1e-5 * s.omega_dot.norm());
+        // Two-body invariants: vis-viva.
+        let v2 = s.velocity_eci.norm_squared();
+        assert!((v2 - EARTH_MU * (2.0 / s.radius - 1.0 / 7.2e6)).abs() < 1e-9 * v2);
+    }
+}
