@@ -83,7 +83,19 @@ fn dynamics_calls_allocate_nothing() {
         out.copy_from_slice(tau);
         Ok(())
     };
-    rk4_step(&model, &mut data, Some(&env), 0.0, 0.01, q, v, hold, &mut q_next[..nq], &mut v_next[..nv]).unwrap();
+    rk4_step(
+        &model,
+        &mut data,
+        Some(&env as &dyn cfsr_core::integrate::ForceProvider),
+        0.0,
+        0.01,
+        q,
+        v,
+        hold,
+        &mut q_next[..nq],
+        &mut v_next[..nv],
+    )
+    .unwrap();
     // Error paths allocate nothing either.
     assert!(aba(&model, &mut data, &q[..nq - 1], v, tau, &root, None).is_err());
     let after = ALLOCATIONS.load(Ordering::SeqCst);

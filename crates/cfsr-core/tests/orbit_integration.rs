@@ -3,8 +3,8 @@
 mod common;
 
 use cfsr_core::{
-    dynamics::{crba, momentum},
-    integrate::rk4_step,
+    dynamics::{crba, momentum, ExternalForces, RootMotion},
+    integrate::{rk4_step, ForceProvider},
     kinematics::{center_of_mass, forward_kinematics},
     orbit::{
         differential_gravity, gravity_gradient_torque, Environment, KeplerianElements, RelativeGravity, TargetOrbit,
@@ -13,7 +13,10 @@ use cfsr_core::{
     Body, Data, Model, Name, Result,
 };
 use common::{dmat, dvec, random_state, test_tree, Rng};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+/// A control law `(t, q, v, tau)`.
+type Control = fn(f64, &[f64], &[f64], &mut [f64]) -> Result<()>;
 
 fn zero_control(_: f64, _: &[f64], _: &[f64], tau: &mut [f64]) -> Result<()> {
     tau.fill(0.0);
@@ -23,7 +26,7 @@ fn zero_control(_: f64, _: &[f64], _: &[f64], tau: &mut [f64]) -> Result<()> {
 /// Runs `steps` RK4 steps; returns the final state.
 fn run(
     model: &Model,
-    env: Option<&Environment>,
+    env: Option<&dyn ForceProvider>,
     q0: &[f64],
     v0: &[f64],
     h: f64,
@@ -63,13 +66,14 @@ fn t8_single_body_follows_clohessy_wiltshire() {
     let vel = [u0, v0, w0, 0.0, 0.0, 0.0];
     let h = 0.1;
     let mut worst: f64 = 0.0;
-    run(&model, Some(&env), &q0, &vel, h, 6000, |t, q, _| {
+    run(&model, Some(&env as &dyn ForceProvider), &q0, &vel, h, 6000, |t, q, _| {
         let (s, c) = (n * t).sin_cos();
         let x = (4.0 - 3.0 * c) * x0 + s / n * u0 + 2.0 / n * (1.0 - c) * v0;
         let y = 6.0 * (s - n * t) * x0 + y0 - 2.0 / n * (1.0 - c) * u0 + (4.0 * s - 3.0 * n * t) / n * v0;
         let z = c * z0 + s / n * w0;
         worst = worst.max((Vector3::new(q[0], q[1], q[2]) - Vector3::new(x, y, z)).norm());
     });
+    eprintln!("T8 600 s at h = 0.1 s: max deviation from the CW closed form {worst:e} m");
     assert!(worst < 1e-7, "max deviation from CW {worst:e} m");
 }
 
@@ -88,6 +92,7 @@ fn t9_rk4_is_fourth_order_and_keeps_unit_quaternions() {
         .0;
         errors.push(q.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
     }
+    eprintln!("T9 errors at h = 40/20/10 ms: {errors:?}");
     for pair in errors.windows(2) {
         let ratio = pair[0] / pair[1];
         assert!((14.0..=18.0).contains(&ratio), "error ratio {ratio} ({errors:?})");
@@ -115,6 +120,7 @@ fn t6_free_floating_conserves_momentum_and_energy() {
         dl = dl.max((l - l0).norm() / l0.norm());
         de = de.max((e - e0).abs() / e0);
     });
+    eprintln!("T6 20 s: P {dp:e}, L_xi {dl:e}, E {de:e} (relative)");
     assert!(dp < 1e-10 && dl < 1e-10 && de < 1e-10, "P {dp:e}, L {dl:e}, E {de:e}");
 }
 
@@ -145,7 +151,7 @@ fn t7_jacobi_integral_is_conserved_on_a_circular_orbit() {
     let (j0, k0) = jacobi(&q0, &v0);
     let (mut drift, mut k_min, mut k_max): (f64, f64, f64) = (0.0, k0, k0);
     let (model2, env2) = (model.clone(), env);
-    run(&model2, Some(&env2), &q0, &v0, 0.1, 6000, |_, q, v| {
+    run(&model2, Some(&env2 as &dyn ForceProvider), &q0, &v0, 0.1, 6000, |_, q, v| {
         let (j, k) = jacobi(q, v);
         drift = drift.max((j - j0).abs());
         k_min = k_min.min(k);
@@ -153,6 +159,7 @@ fn t7_jacobi_integral_is_conserved_on_a_circular_orbit() {
     });
     let variation = k_max - k_min;
     assert!(variation > 1e-6, "kinetic energy barely varied: {variation:e} J");
+    eprintln!("T7 600 s: Jacobi drift {drift:e} J, kinetic variation {variation:e} J");
     assert!(drift < 1e-8 * variation, "Jacobi drift {drift:e} J vs kinetic variation {variation:e} J");
 }
 
@@ -208,4 +215,138 @@ fn lvlh_rates_of_an_eccentric_target_equal_finite_differences() {
         let v2 = s.velocity_eci.norm_squared();
         assert!((v2 - EARTH_MU * (2.0 / s.radius - 1.0 / 7.2e6)).abs() < 1e-9 * v2);
     }
+}
+
+/// The same physics in the non-rotating frame P (ECI axes, origin at the target CoM): no root
+/// motion, each body pulled by the exact differential gravity and torqued by the exact
+/// gravity gradient (PHYSICS.md T10 reference).
+struct NonRotatingTargetFrame {
+    orbit: TargetOrbit,
+}
+
+impl ForceProvider for NonRotatingTargetFrame {
+    fn forces(&self, model: &Model, data: &Data, t: f64, fext: &mut ExternalForces) -> Result<RootMotion> {
+        let target = self.orbit.state(t);
+        for (i, body) in model.bodies().iter().enumerate() {
+            let pl = data.placements[i];
+            let com = pl.act_point(&body.com());
+            let inertia = pl.rotation * body.inertia_com() * pl.rotation.transpose();
+            let force = differential_gravity(EARTH_MU, &target.position_eci, &com) * body.mass();
+            let torque = gravity_gradient_torque(EARTH_MU, &(target.position_eci + com), &inertia);
+            fext.add_in_reference_frame(model, data, i, &com, &force, &torque)?;
+        }
+        Ok(RootMotion::INERTIAL)
+    }
+}
+
+/// Maps an LVLH state to the non-rotating target frame at time `t` (PHYSICS.md §4 derived
+/// quantities): `p^P = C p`, `R_PB = C R_TB`, `v_B += R_TBᵀ (Ω × p)`, `ω_B += R_TBᵀ Ω`.
+fn lvlh_to_inertial_axes(orbit: &TargetOrbit, t: f64, q: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let s = orbit.state(t);
+    let c = s.lvlh_to_eci;
+    let p = Vector3::new(q[0], q[1], q[2]);
+    let q_tb = UnitQuaternion::new_normalize(Quaternion::new(q[6], q[3], q[4], q[5]));
+    let q_c = UnitQuaternion::from_matrix(&c);
+    let q_pb = q_c * q_tb;
+    let mut qp = q.to_vec();
+    qp[..3].copy_from_slice((c * p).as_slice());
+    qp[3..7].copy_from_slice(q_pb.quaternion().coords.as_slice());
+    let r_tb = q_tb.to_rotation_matrix().into_inner();
+    let mut vp = v.to_vec();
+    let dv = r_tb.transpose() * s.omega.cross(&p);
+    let dw = r_tb.transpose() * s.omega;
+    for k in 0..3 {
+        vp[k] += dv[k];
+        vp[3 + k] += dw[k];
+    }
+    (qp, vp)
+}
+
+/// Gentle inputs evaluated at the stage times: a slowly oscillating 0.2 N / 0.2 N m base
+/// wrench and, on the joints, 0.2 N m oscillations plus a weak PD hold (1 N m/rad, 0.2 N m s/rad)
+/// so the arm stays bounded and non-chaotic (q layout without continuous joints).
+fn gentle_control(t: f64, q: &[f64], v: &[f64], tau: &mut [f64]) -> Result<()> {
+    for (k, x) in tau.iter_mut().enumerate() {
+        *x = 0.2 * (0.1 * t + k as f64).sin();
+        if k >= 6 {
+            *x -= 1.0 * q[k + 1] + 0.2 * v[k];
+        }
+    }
+    Ok(())
+}
+
+fn compare_frames(
+    model: &Model,
+    orbit: TargetOrbit,
+    q0: &[f64],
+    v0: &[f64],
+    h: f64,
+    duration: f64,
+    control: Control,
+) -> (f64, f64, f64) {
+    let lvlh = Environment { orbit, relative_gravity: RelativeGravity::Nonlinear, gravity_gradient: true };
+    let inertial = NonRotatingTargetFrame { orbit };
+    let steps = (duration / h).round() as usize;
+    let mut data = Box::new(Data::new());
+    let (mut qa, mut va) = (q0.to_vec(), v0.to_vec());
+    let (mut qb, mut vb) = lvlh_to_inertial_axes(&orbit, 0.0, q0, v0);
+    let (mut qn, mut vn) = (qa.clone(), va.clone());
+    for k in 0..steps {
+        let t = k as f64 * h;
+        rk4_step(model, &mut data, Some(&lvlh as &dyn ForceProvider), t, h, &qa, &va, control, &mut qn, &mut vn)
+            .unwrap();
+        std::mem::swap(&mut qa, &mut qn);
+        std::mem::swap(&mut va, &mut vn);
+        rk4_step(model, &mut data, Some(&inertial as &dyn ForceProvider), t, h, &qb, &vb, control, &mut qn, &mut vn)
+            .unwrap();
+        std::mem::swap(&mut qb, &mut qn);
+        std::mem::swap(&mut vb, &mut vn);
+    }
+    let (qm, _) = lvlh_to_inertial_axes(&orbit, duration, &qa, &va);
+    let position = (Vector3::new(qm[0], qm[1], qm[2]) - Vector3::new(qb[0], qb[1], qb[2])).norm();
+    let qa_rot = UnitQuaternion::new_normalize(Quaternion::new(qm[6], qm[3], qm[4], qm[5]));
+    let qb_rot = UnitQuaternion::new_normalize(Quaternion::new(qb[6], qb[3], qb[4], qb[5]));
+    let attitude = qa_rot.angle_to(&qb_rot);
+    let joints = qm[7..].iter().zip(&qb[7..]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    (position, attitude, joints)
+}
+
+#[test]
+fn t10_lvlh_root_equals_non_rotating_frame_simulation() {
+    // The default servicer (7-DoF arm, base CoM offset): with the light test tree, 0.2 N m
+    // makes the arm chaotic and round-off grows exponentially (PHYSICS.md T10 note).
+    let model = cfsr_core::robots::default_servicer().unwrap();
+    let (mut q0, mut v0) = random_state(&model, 910);
+    q0[..3].copy_from_slice(&[3.0, -4.0, 1.5]);
+    v0.iter_mut().for_each(|x| *x *= 0.05);
+    let (p, a, j) = compare_frames(&model, leo(), &q0, &v0, 0.02, 120.0, gentle_control);
+    eprintln!("T10 circular, 120 s: position {p:e} m, attitude {a:e} rad, joints {j:e} rad");
+    assert!(p < 1e-8 && a < 1e-8 && j < 1e-8, "circular: position {p:e} m, attitude {a:e} rad, joints {j:e}");
+    let eccentric = TargetOrbit::keplerian(
+        KeplerianElements {
+            semi_major_axis: 7.5e6,
+            eccentricity: 0.1,
+            inclination: 0.5,
+            raan: 1.0,
+            argument_of_periapsis: 0.3,
+            true_anomaly: 0.7,
+        },
+        EARTH_MU,
+    )
+    .unwrap();
+    let (p, a, j) = compare_frames(&model, eccentric, &q0, &v0, 0.02, 100.0, gentle_control);
+    eprintln!("T10 eccentric e = 0.1, 100 s: position {p:e} m, attitude {a:e} rad, joints {j:e} rad");
+    assert!(p < 1e-8 && a < 1e-8 && j < 1e-8, "eccentric: position {p:e} m, attitude {a:e} rad, joints {j:e}");
+}
+
+#[test]
+fn t13_point_mass_lvlh_motion_matches_encke_reference_over_one_orbit() {
+    let body = Body::new(&Name::new("chaser").unwrap(), 100.0, Vector3::zeros(), Matrix3::identity() * 10.0).unwrap();
+    let model = Model::new("point", "chaser", body).unwrap();
+    let orbit = leo();
+    let q0 = [10.0, -20.0, 5.0, 0.0, 0.0, 0.0, 1.0];
+    let v0 = [0.01, 0.02, -0.01, 0.0, 0.0, 0.0];
+    let (p, _, _) = compare_frames(&model, orbit, &q0, &v0, 1.0, orbit.period().round(), zero_control);
+    eprintln!("T13 one orbit: LVLH vs Encke position difference {p:e} m");
+    assert!(p < 1e-9, "one orbit: position difference {p:e} m");
 }

@@ -4,4 +4,17 @@ mod rk4;
 mod state_derivative;
 
 pub use rk4::rk4_step;
+
+use crate::{
+    dynamics::{ExternalForces, RootMotion},
+    Data, Model, Result,
+};
+
+/// A source of the reference frame's motion and of external forces on the bodies (PHYSICS.md
+/// Appendix B: providers return per-body forces, converted with §8.5).
+pub trait ForceProvider {
+    /// The reference frame's motion at time `t`, adding each body's external force to `fext`
+    /// (body coordinates). `data.placements` hold the forward kinematics of the state.
+    fn forces(&self, model: &Model, data: &Data, t: f64, fext: &mut ExternalForces) -> Result<RootMotion>;
+}
 pub use state_derivative::{configuration_rate, normalize_configuration};

@@ -1,16 +1,16 @@
-use super::{configuration_rate, normalize_configuration};
+use super::{configuration_rate, normalize_configuration, ForceProvider};
 use crate::{
     config::check_vector,
     dynamics::{aba, ExternalForces, RootMotion},
     kinematics::forward_kinematics,
-    orbit::Environment,
     Data, Error, Model, Result, MAX_NQ, MAX_NV,
 };
 
 /// One fixed-step classical RK4 step of the equations of motion (PHYSICS.md §11) on
 /// `x = (q, v)`, from time `t` to `t + h`, into `q_next`, `v_next`.
 ///
-/// `environment`: the orbital environment (`None`: inertial reference frame, free space).
+/// `environment`: what moves the reference frame and pushes on the bodies, for example an
+/// [`crate::orbit::Environment`] (`None`: inertial reference frame, free space).
 /// `control(t, q, v, tau)` writes the generalized force (public layout) and is evaluated at
 /// every stage time; a zero-order hold is a closure that ignores its arguments. Inside the
 /// stages `R` is built from `Q/|Q|`; after the step the quaternion (and every continuous
@@ -19,7 +19,7 @@ use crate::{
 pub fn rk4_step<C>(
     model: &Model,
     data: &mut Data,
-    environment: Option<&Environment>,
+    environment: Option<&dyn ForceProvider>,
     t: f64,
     h: f64,
     q: &[f64],
@@ -71,7 +71,7 @@ where
 fn derivative<'d, C>(
     model: &Model,
     data: &'d mut Data,
-    environment: Option<&Environment>,
+    environment: Option<&dyn ForceProvider>,
     t: f64,
     q: &[f64],
     v: &[f64],

@@ -3,6 +3,7 @@ use nalgebra::Vector3;
 use super::{differential_gravity, differential_gravity_linear, gravity_gradient_torque, TargetOrbit};
 use crate::{
     dynamics::{ExternalForces, RootMotion},
+    integrate::ForceProvider,
     Data, Model, Result,
 };
 
@@ -31,12 +32,12 @@ pub struct Environment {
     pub gravity_gradient: bool,
 }
 
-impl Environment {
+impl ForceProvider for Environment {
     /// The motion of the LVLH frame at time `t` (`v_root = [Ω; 0]`, `a_root = [Ω̇; 0]`,
     /// PHYSICS.md §8.1) and the environmental force on every body, added to `fext` (body
     /// coordinates). Uses `data.placements`: call after the forward kinematics of the
     /// configuration.
-    pub fn forces(&self, model: &Model, data: &Data, t: f64, fext: &mut ExternalForces) -> Result<RootMotion> {
+    fn forces(&self, model: &Model, data: &Data, t: f64, fext: &mut ExternalForces) -> Result<RootMotion> {
         let target = self.orbit.state(t);
         let mu = self.orbit.mu();
         let r_t = Vector3::new(target.radius, 0.0, 0.0);
