@@ -7,4 +7,5 @@ pub use cfsr_core as core;
 
 pub mod eval;
 pub mod inspect;
+pub mod sim;
 pub mod urdf;

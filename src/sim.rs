@@ -1,0 +1,182 @@
+//! The simulator: a robot, an optional orbital environment, a clock and the RK4 integrator of
+//! cfsr-core, with recording and stop conditions (PHYSICS.md §11).
+
+use crate::core::{
+    config::check_vector,
+    dynamics::{kinetic_energy, momentum},
+    integrate::{rk4_step, ForceProvider},
+    kinematics::center_of_mass,
+    orbit::Environment,
+    Data, Error, Model,
+};
+
+/// What a control law writes: `tau(t, q, v)` in the public layout.
+pub type Control<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), Error> + 'a;
+
+/// Why a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// The requested duration elapsed.
+    Duration,
+    /// The state became non-finite.
+    NonFinite,
+    /// The base origin came within the stop distance of the reference origin (the target).
+    TargetDistance,
+}
+
+/// Samples of a run, one entry per recorded step (reference-frame quantities).
+#[derive(Clone, Debug, Default)]
+pub struct Recording {
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Configuration (nq each).
+    pub q: Vec<Vec<f64>>,
+    /// Velocity (nv each).
+    pub v: Vec<Vec<f64>>,
+    /// System centre of mass in the reference frame (m).
+    pub com: Vec<[f64; 3]>,
+    /// Spatial momentum relative to the reference frame: linear (kg m/s) then angular about
+    /// the reference origin (kg m²/s), reference axes.
+    pub momentum: Vec<[f64; 6]>,
+    /// Kinetic energy relative to the reference frame (J).
+    pub kinetic_energy: Vec<f64>,
+}
+
+/// A deterministic fixed-step simulation of one robot.
+pub struct Simulator {
+    model: Model,
+    data: Box<Data>,
+    environment: Option<Environment>,
+    dt: f64,
+    t: f64,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    q_next: Vec<f64>,
+    v_next: Vec<f64>,
+    /// Stop when the base origin is closer than this to the reference origin (m).
+    pub stop_distance: Option<f64>,
+}
+
+impl Simulator {
+    /// A simulator at the neutral configuration, at rest, t = 0. `environment: None` is an
+    /// inertial reference frame without orbit (free space). `dt` in s.
+    pub fn new(model: Model, environment: Option<Environment>, dt: f64) -> Result<Self, Error> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::NonFinite { what: "dt", index: 0 });
+        }
+        let mut q = vec![0.0; model.nq()];
+        crate::core::config::neutral(&model, &mut q)?;
+        let v = vec![0.0; model.nv()];
+        Ok(Self {
+            data: Box::new(Data::new()),
+            environment,
+            dt,
+            t: 0.0,
+            q_next: q.clone(),
+            v_next: v.clone(),
+            q,
+            v,
+            model,
+            stop_distance: None,
+        })
+    }
+
+    /// Sets the state (validated) and the time.
+    pub fn reset(&mut self, q: &[f64], v: &[f64], t: f64) -> Result<(), Error> {
+        crate::core::config::base_placement(&self.model, q)?;
+        check_vector("v", v, self.model.nv())?;
+        check_vector("t", &[t], 1)?;
+        self.q.copy_from_slice(q);
+        self.v.copy_from_slice(v);
+        self.t = t;
+        Ok(())
+    }
+
+    /// One RK4 step of `dt` under `control` (evaluated at the stage times).
+    pub fn step(&mut self, control: &mut Control<'_>) -> Result<(), Error> {
+        let env = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
+        rk4_step(
+            &self.model,
+            &mut self.data,
+            env,
+            self.t,
+            self.dt,
+            &self.q,
+            &self.v,
+            |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| control(t, q, v, tau),
+            &mut self.q_next,
+            &mut self.v_next,
+        )?;
+        std::mem::swap(&mut self.q, &mut self.q_next);
+        std::mem::swap(&mut self.v, &mut self.v_next);
+        self.t += self.dt;
+        Ok(())
+    }
+
+    /// Runs for `duration` s (rounded to whole steps), recording every `record_every` steps
+    /// (and the initial state). Stops early on a non-finite state or the stop distance.
+    pub fn run(
+        &mut self,
+        duration: f64,
+        control: &mut Control<'_>,
+        record_every: usize,
+    ) -> Result<(Recording, Stop), Error> {
+        let steps = (duration / self.dt).round() as usize;
+        let every = record_every.max(1);
+        let mut rec = Recording::default();
+        self.record(&mut rec)?;
+        for k in 1..=steps {
+            self.step(control)?;
+            if self.q.iter().chain(&self.v).any(|x| !x.is_finite()) {
+                return Ok((rec, Stop::NonFinite));
+            }
+            if k % every == 0 || k == steps {
+                self.record(&mut rec)?;
+            }
+            if let Some(d) = self.stop_distance {
+                if (self.q[0] * self.q[0] + self.q[1] * self.q[1] + self.q[2] * self.q[2]).sqrt() < d {
+                    return Ok((rec, Stop::TargetDistance));
+                }
+            }
+        }
+        Ok((rec, Stop::Duration))
+    }
+
+    fn record(&mut self, rec: &mut Recording) -> Result<(), Error> {
+        let com = center_of_mass(&self.model, &mut self.data, &self.q)?;
+        let h = momentum(&self.model, &mut self.data, &self.q, &self.v)?;
+        let e = kinetic_energy(&self.model, &mut self.data, &self.q, &self.v)?;
+        rec.t.push(self.t);
+        rec.q.push(self.q.clone());
+        rec.v.push(self.v.clone());
+        rec.com.push(com.into());
+        rec.momentum.push([h.linear.x, h.linear.y, h.linear.z, h.angular.x, h.angular.y, h.angular.z]);
+        rec.kinetic_energy.push(e);
+        Ok(())
+    }
+
+    /// Current time (s).
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    /// Current configuration.
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+    /// Current velocity.
+    pub fn v(&self) -> &[f64] {
+        &self.v
+    }
+    /// Step size (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// The simulated robot.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    /// The environment, if any.
+    pub fn environment(&self) -> Option<&Environment> {
+        self.environment.as_ref()
+    }
+}
