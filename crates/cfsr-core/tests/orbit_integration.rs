@@ -350,3 +350,53 @@ fn t13_point_mass_lvlh_motion_matches_encke_reference_over_one_orbit() {
     eprintln!("T13 one orbit: LVLH vs Encke position difference {p:e} m");
     assert!(p < 1e-9, "one orbit: position difference {p:e} m");
 }
+
+#[test]
+fn orbit_from_inertial_state_and_frame_conversions_round_trip() {
+    use cfsr_core::orbit::{ccsds_to_hill, hill_to_ccsds};
+    let cases = [
+        KeplerianElements {
+            semi_major_axis: 7.2e6,
+            eccentricity: 0.1,
+            inclination: 0.9,
+            raan: 0.4,
+            argument_of_periapsis: 1.1,
+            true_anomaly: 0.3,
+        },
+        KeplerianElements {
+            semi_major_axis: 6.9e6,
+            eccentricity: 0.0,
+            inclination: 0.0,
+            raan: 0.0,
+            argument_of_periapsis: 0.0,
+            true_anomaly: 2.0,
+        },
+        KeplerianElements {
+            semi_major_axis: 4.2e7,
+            eccentricity: 0.3,
+            inclination: 0.05,
+            raan: 5.0,
+            argument_of_periapsis: 4.0,
+            true_anomaly: -1.0,
+        },
+    ];
+    for el in cases {
+        let orbit = TargetOrbit::keplerian(el, EARTH_MU).unwrap();
+        let s0 = orbit.state(0.0);
+        let again = TargetOrbit::from_state(&s0.position_eci, &s0.velocity_eci, EARTH_MU).unwrap();
+        for t in [0.0, 1000.0, 5000.0] {
+            let (a, b) = (orbit.state(t), again.state(t));
+            assert!((a.position_eci - b.position_eci).norm() < 1e-6, "t = {t}");
+            assert!((a.velocity_eci - b.velocity_eci).norm() < 1e-9);
+        }
+        // LVLH ↔ ECI round trip of a chaser point.
+        let (p, pd) = (Vector3::new(3.0, -2.0, 1.0), Vector3::new(0.01, 0.02, -0.03));
+        let (r, v) = s0.to_inertial(&p, &pd);
+        let (p2, pd2) = s0.to_lvlh(&r, &v);
+        assert!((p2 - p).norm() < 1e-8 && (pd2 - pd).norm() < 1e-12);
+    }
+    // CCSDS axes: V-bar, −H-bar, R-bar (towards Earth).
+    assert_eq!(hill_to_ccsds(&Vector3::new(1.0, 0.0, 0.0)), Vector3::new(0.0, 0.0, -1.0));
+    assert_eq!(hill_to_ccsds(&Vector3::new(0.0, 1.0, 0.0)), Vector3::new(1.0, 0.0, 0.0));
+    assert_eq!(ccsds_to_hill(&hill_to_ccsds(&Vector3::new(0.3, -0.2, 0.7))), Vector3::new(0.3, -0.2, 0.7));
+}

@@ -91,6 +91,52 @@ impl TargetOrbit {
         })
     }
 
+    /// The orbit through the inertial state `(r, v)` (ECI, m and m/s) at epoch, about a body
+    /// of gravitational parameter `mu`. Circular or equatorial orbits get the conventional
+    /// zero node / periapsis (the state is reproduced either way).
+    pub fn from_state(r: &Vector3<f64>, v: &Vector3<f64>, mu: f64) -> Result<Self> {
+        if let Some(index) = r.iter().chain(v.iter()).position(|x| !x.is_finite()) {
+            return Err(Error::NonFinite { what: "orbital state", index });
+        }
+        let h = r.cross(v);
+        let (rn, hn) = (r.norm(), h.norm());
+        if !(rn > 0.0 && hn > 0.0 && mu > 0.0) {
+            return Err(Error::InvalidOrbit);
+        }
+        let e_vec = v.cross(&h) / mu - r / rn;
+        let e = e_vec.norm();
+        let energy = v.norm_squared() / 2.0 - mu / rn;
+        if energy >= 0.0 {
+            return Err(Error::InvalidOrbit);
+        }
+        let a = -mu / (2.0 * energy);
+        let z = h / hn;
+        let inclination = libm::acos(z.z.clamp(-1.0, 1.0));
+        let node = Vector3::new(-h.y, h.x, 0.0);
+        let raan = if node.norm() > 1e-12 * hn { libm::atan2(node.y, node.x) } else { 0.0 };
+        // In-plane reference direction: the node line (or inertial x for equatorial orbits).
+        let n_hat = Vector3::new(libm::cos(raan), libm::sin(raan), 0.0);
+        let m_hat = z.cross(&n_hat);
+        let angle = |u: &Vector3<f64>| libm::atan2(u.dot(&m_hat), u.dot(&n_hat));
+        let (argp, nu) = if e > 1e-12 {
+            let w = angle(&e_vec);
+            (w, angle(r) - w)
+        } else {
+            (0.0, angle(r))
+        };
+        Self::keplerian(
+            KeplerianElements {
+                semi_major_axis: a,
+                eccentricity: e,
+                inclination,
+                raan,
+                argument_of_periapsis: argp,
+                true_anomaly: nu,
+            },
+            mu,
+        )
+    }
+
     /// Mean motion n = √(μ/a³) (rad/s).
     pub fn mean_motion(&self) -> f64 {
         self.mean_motion
