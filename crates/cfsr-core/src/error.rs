@@ -45,6 +45,11 @@ pub enum Error {
     NameTooLong { len: usize },
     /// Orbital elements out of range (a ≤ 0, e outside [0, 1) or μ ≤ 0).
     InvalidOrbit,
+    /// Integration settings out of range (t1 ≤ t0, non-positive step or tolerances).
+    InvalidIntegrationSettings,
+    /// The adaptive integrator could not meet its tolerances (step too small or too many
+    /// steps) at time `t`.
+    StepSizeUnderflow { t: f64 },
     /// A matrix that must be positive definite is not (numerically): `what` names it.
     NotPositiveDefinite { what: &'static str },
 }
@@ -118,6 +123,15 @@ impl fmt::Display for Error {
                 write!(f, "name of {len} bytes is longer than the {} bytes cfsr-core stores", crate::NAME_CAPACITY)
             }
             Error::InvalidOrbit => f.write_str("orbital elements out of range: need a > 0, 0 <= e < 1 and mu > 0"),
+            Error::InvalidIntegrationSettings => f.write_str(
+                "integration settings out of range: need t1 > t0, h0 > 0 and non-negative, non-zero tolerances",
+            ),
+            Error::StepSizeUnderflow { t } => {
+                write!(
+                    f,
+                    "adaptive integration cannot meet its tolerances at t = {t} s (step too small or too many steps)"
+                )
+            }
             Error::NotPositiveDefinite { what } => write!(f, "{what} is not positive definite"),
         }
     }

@@ -400,3 +400,68 @@ fn orbit_from_inertial_state_and_frame_conversions_round_trip() {
     assert_eq!(hill_to_ccsds(&Vector3::new(0.0, 1.0, 0.0)), Vector3::new(1.0, 0.0, 0.0));
     assert_eq!(ccsds_to_hill(&hill_to_ccsds(&Vector3::new(0.3, -0.2, 0.7))), Vector3::new(0.3, -0.2, 0.7));
 }
+
+#[test]
+fn dopri5_long_coast_matches_cw_with_few_steps() {
+    use cfsr_core::integrate::{dopri5_advance, Tolerances};
+    let body = Body::new(
+        &Name::new("chaser").unwrap(),
+        300.0,
+        Vector3::zeros(),
+        Matrix3::from_diagonal(&Vector3::new(50.0, 60.0, 70.0)),
+    )
+    .unwrap();
+    let model = Model::new("chaser", "chaser", body).unwrap();
+    let env = Environment { orbit: leo(), relative_gravity: RelativeGravity::Linear, gravity_gradient: false };
+    let n = env.orbit.mean_motion();
+    let (x0, y0, z0, u0, v0, w0) = (10.0, -5.0, 3.0, 0.01, -0.02, 0.005);
+    let mut q = [x0, y0, z0, 0.0, 0.0, 0.0, 1.0];
+    let mut v = [u0, v0, w0, 0.0, 0.0, 0.0];
+    let mut data = Box::new(Data::new());
+    let tol = Tolerances { relative: 1e-12, absolute: 1e-12 };
+    let t1 = 6000.0;
+    let stats = dopri5_advance(
+        &model,
+        &mut data,
+        Some(&env as &dyn ForceProvider),
+        0.0,
+        t1,
+        &mut q,
+        &mut v,
+        zero_control,
+        tol,
+        1.0,
+        100_000,
+    )
+    .unwrap();
+    let (s, c) = (n * t1).sin_cos();
+    let x = (4.0 - 3.0 * c) * x0 + s / n * u0 + 2.0 / n * (1.0 - c) * v0;
+    let y = 6.0 * (s - n * t1) * x0 + y0 - 2.0 / n * (1.0 - c) * u0 + (4.0 * s - 3.0 * n * t1) / n * v0;
+    let z = c * z0 + s / n * w0;
+    let err = (Vector3::new(q[0], q[1], q[2]) - Vector3::new(x, y, z)).norm();
+    eprintln!(
+        "DP5(4) 6000 s coast: {} accepted, {} rejected steps, CW error {err:e} m",
+        stats.accepted, stats.rejected
+    );
+    assert!(err < 1e-6, "CW error {err:e}");
+    assert!(stats.accepted < 2000, "{stats:?}");
+}
+
+#[test]
+fn dopri5_agrees_with_fine_rk4_on_a_moving_arm() {
+    use cfsr_core::integrate::{dopri5_advance, Tolerances};
+    let model = test_tree();
+    let (q0, v0) = random_state(&model, 920);
+    let reference = run(&model, None, &q0, &v0, 0.001, 3000, |_, _, _| {});
+    let (mut q, mut v) = (q0.clone(), v0.clone());
+    let mut data = Box::new(Data::new());
+    let tol = Tolerances { relative: 1e-11, absolute: 1e-12 };
+    let stats =
+        dopri5_advance(&model, &mut data, None, 0.0, 3.0, &mut q, &mut v, zero_control, tol, 0.01, 100_000).unwrap();
+    let dq = q.iter().zip(&reference.0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let dv = v.iter().zip(&reference.1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    eprintln!("DP5(4) vs RK4(1 ms), 3 s: {} steps, dq {dq:e}, dv {dv:e}", stats.accepted);
+    assert!(dq < 1e-8 && dv < 1e-8, "dq {dq:e}, dv {dv:e}");
+    let norm = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
+    assert!((norm - 1.0).abs() < 1e-14);
+}

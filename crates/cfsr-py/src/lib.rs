@@ -6,6 +6,7 @@
 //! call returns a `Result` that becomes a `ValueError`/`KeyError`/`OSError`.
 
 mod convert;
+mod sim;
 
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
@@ -712,5 +713,6 @@ impl Robot {
 fn _cfsr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<Robot>()?;
+    sim::register(m)?;
     Ok(())
 }

@@ -1,9 +1,14 @@
 //! Time integration of the equations of motion (PHYSICS.md §11), allocation-free.
 
+mod dopri5;
 mod rk4;
+mod stage;
 mod state_derivative;
 
+pub use dopri5::{dopri5_advance, AdaptiveStats, Tolerances};
 pub use rk4::rk4_step;
+
+pub(crate) use stage::stage_acceleration;
 
 use crate::{
     dynamics::{ExternalForces, RootMotion},

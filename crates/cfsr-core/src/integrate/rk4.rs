@@ -1,10 +1,5 @@
-use super::{configuration_rate, normalize_configuration, ForceProvider};
-use crate::{
-    config::check_vector,
-    dynamics::{aba, ExternalForces, RootMotion},
-    kinematics::forward_kinematics,
-    Data, Error, Model, Result, MAX_NQ, MAX_NV,
-};
+use super::{configuration_rate, normalize_configuration, stage_acceleration, ForceProvider};
+use crate::{config::check_vector, Data, Error, Model, Result, MAX_NQ, MAX_NV};
 
 /// One fixed-step classical RK4 step of the equations of motion (PHYSICS.md §11) on
 /// `x = (q, v)`, from time `t` to `t + h`, into `q_next`, `v_next`.
@@ -55,7 +50,7 @@ where
         let (qs_used, vs_used) = (&mut qs[..nq], &vs[..nv]);
         configuration_rate(model, qs_used, vs_used, &mut qd[s][..nq])?;
         normalize_configuration(model, qs_used)?;
-        let accel = derivative(model, data, environment, t + c * h, qs_used, vs_used, &mut control)?;
+        let accel = stage_acceleration(model, data, environment, t + c * h, qs_used, vs_used, &mut control)?;
         vd[s][..nv].copy_from_slice(accel);
     }
     for i in 0..nq {
@@ -65,30 +60,4 @@ where
         v_next[i] = v[i] + h / 6.0 * (vd[0][i] + 2.0 * vd[1][i] + 2.0 * vd[2][i] + vd[3][i]);
     }
     normalize_configuration(model, q_next)
-}
-
-/// `v̇` at one stage: environment forces at `t`, the control, then the ABA.
-fn derivative<'d, C>(
-    model: &Model,
-    data: &'d mut Data,
-    environment: Option<&dyn ForceProvider>,
-    t: f64,
-    q: &[f64],
-    v: &[f64],
-    control: &mut C,
-) -> Result<&'d [f64]>
-where
-    C: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
-{
-    let mut tau = [0.0; MAX_NV];
-    control(t, q, v, &mut tau[..model.nv()])?;
-    match environment {
-        None => aba(model, data, q, v, &tau[..model.nv()], &RootMotion::INERTIAL, None),
-        Some(env) => {
-            forward_kinematics(model, data, q)?;
-            let mut fext = ExternalForces::zero();
-            let root = env.forces(model, data, t, &mut fext)?;
-            aba(model, data, q, v, &tau[..model.nv()], &root, Some(&fext))
-        }
-    }
 }

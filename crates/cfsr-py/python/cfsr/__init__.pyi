@@ -1,13 +1,18 @@
 """Type stubs of the cfsr Python package (the native ``cfsr._cfsr`` module)."""
 
 import os
-from typing import Dict, List, Literal, Optional, Sequence, Union
+from typing import Callable, Dict, List, Literal, Optional, Sequence, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
-__all__ = ["Robot", "__version__"]
+__all__ = ["EARTH_MU", "EARTH_RADIUS", "Environment", "Orbit", "Robot", "Simulator", "__version__"]
+
+EARTH_MU: float
+"""Earth's gravitational parameter (m^3/s^2)."""
+EARTH_RADIUS: float
+"""Earth's equatorial radius (m)."""
 
 _ArrayLike = Union[npt.ArrayLike, Sequence[float]]
 _F64 = npt.NDArray[np.float64]
@@ -107,3 +112,136 @@ class Robot:
         """(N, nv) inverse dynamics per row; releases the GIL, uses all cores."""
     def mass_matrix_batch(self, Q: _ArrayLike) -> _F64:
         """(N, nv, nv) mass matrix per row; releases the GIL, uses all cores."""
+
+class OrbitState(TypedDict):
+    position_eci: _F64
+    """(3,) target CoM from the Earth's centre, ECI (m)."""
+    velocity_eci: _F64
+    """(3,) target velocity, ECI (m/s)."""
+    lvlh_to_eci: _F64
+    """(3, 3) C_IT: columns are the Hill LVLH axes (x radial out, y along-track, z normal) in ECI."""
+    omega: _F64
+    """(3,) angular velocity of the LVLH frame w.r.t. inertial space, LVLH axes (rad/s)."""
+    omega_dot: _F64
+    """(3,) its time derivative, LVLH axes (rad/s^2)."""
+    radius: float
+    """Orbit radius |R_t| (m)."""
+
+class OrbitElements(TypedDict):
+    a: float
+    e: float
+    i: float
+    raan: float
+    argp: float
+    nu: float
+
+class Orbit:
+    """The target's Keplerian (two-body) orbit; SI units, angles in rad, t in s from epoch."""
+
+    @staticmethod
+    def circular(altitude: Optional[float] = None, radius: Optional[float] = None) -> "Orbit":
+        """Circular equatorial Earth orbit: exactly one of altitude above EARTH_RADIUS or radius (m)."""
+    @staticmethod
+    def keplerian(
+        a: float,
+        e: float = 0.0,
+        i: float = 0.0,
+        raan: float = 0.0,
+        argp: float = 0.0,
+        nu: float = 0.0,
+        mu: float = ...,
+    ) -> "Orbit":
+        """Classical elements at epoch (a in m, angles in rad, 0 <= e < 1); mu defaults to EARTH_MU."""
+    @property
+    def mean_motion(self) -> float:
+        """n = sqrt(mu / a^3) (rad/s)."""
+    @property
+    def period(self) -> float:
+        """2 pi / n (s)."""
+    @property
+    def mu(self) -> float:
+        """Gravitational parameter (m^3/s^2)."""
+    @property
+    def elements(self) -> OrbitElements:
+        """Elements at epoch: a (m), e, i, raan, argp, nu (rad)."""
+    def state(self, t: float) -> OrbitState:
+        """Target state and Hill LVLH frame ``t`` seconds after epoch."""
+
+class Environment:
+    """Orbital environment: q and v live in the target's rotating Hill LVLH frame."""
+
+    def __init__(
+        self,
+        orbit: Orbit,
+        relative_gravity: Optional[Literal["linear", "nonlinear", "off"]] = "nonlinear",
+        gravity_gradient: bool = True,
+    ) -> None:
+        """relative_gravity: "nonlinear" (exact), "linear" (Clohessy-Wiltshire) or None/"off"."""
+    @property
+    def orbit(self) -> Orbit: ...
+    @property
+    def relative_gravity(self) -> Optional[Literal["linear", "nonlinear"]]: ...
+    @property
+    def gravity_gradient(self) -> bool: ...
+
+_Control = Union[None, _ArrayLike, Callable[[float, _F64, _F64], _ArrayLike]]
+
+class Recording(TypedDict):
+    t: _F64
+    """(N,) time (s)."""
+    q: _F64
+    """(N, nq) configuration."""
+    v: _F64
+    """(N, nv) velocity."""
+    com: _F64
+    """(N, 3) system CoM in the reference frame (m)."""
+    momentum: _F64
+    """(N, 6) [linear (kg m/s); angular about the reference origin (kg m^2/s)], reference axes."""
+    kinetic_energy: _F64
+    """(N,) kinetic energy relative to the reference frame (J)."""
+    stop: Literal["duration", "non_finite", "target_distance"]
+
+class Simulator:
+    """Fixed-step RK4 simulation of a copy of ``robot``, in free space (environment=None,
+    inertial reference frame) or relative to a target (q, v relative to its Hill LVLH frame:
+    x radial out, y along-track, z orbit normal). Layouts as Robot; starts neutral, at rest, t = 0.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        environment: Optional[Environment] = None,
+        dt: float = 0.01,
+        integrator: Literal["rk4"] = "rk4",
+    ) -> None:
+        """dt in s (> 0); integrator: only "rk4" ("rk45" is not available yet)."""
+    def reset(self, q: _ArrayLike, v: Optional[_ArrayLike] = None, t: float = 0.0) -> None:
+        """Sets q (nq,), v (nv,; zeros if None) and t (s); validated first."""
+    def step(self, tau: _Control = None) -> None:
+        """One RK4 step; tau: None (zero), array (nv,) held, or f(t, q, v) at the stage times."""
+    def run(self, duration: float, control: _Control = None, record_every: int = 1) -> Recording:
+        """Runs for duration s (whole steps), recording the start and every record_every-th step."""
+    @property
+    def t(self) -> float:
+        """Current time (s)."""
+    @property
+    def q(self) -> _F64:
+        """(nq,) current configuration (a copy)."""
+    @property
+    def v(self) -> _F64:
+        """(nv,) current velocity (a copy)."""
+    @property
+    def dt(self) -> float: ...
+    @property
+    def integrator(self) -> str: ...
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nv(self) -> int: ...
+    @property
+    def environment(self) -> Optional[Environment]: ...
+    @property
+    def stop_distance(self) -> Optional[float]:
+        """run stops when |base origin| < stop_distance (m, to the reference origin); None: off."""
+    @stop_distance.setter
+    def stop_distance(self, value: Optional[float]) -> None: ...
