@@ -83,6 +83,25 @@ fn dynamics_calls_allocate_nothing() {
         out.copy_from_slice(tau);
         Ok(())
     };
+    let (mut qa, mut va) = ([0.0; cfsr_core::MAX_NQ], [0.0; cfsr_core::MAX_NV]);
+    qa[..nq].copy_from_slice(q);
+    va[..nv].copy_from_slice(v);
+    let tol = cfsr_core::integrate::Tolerances { relative: 1e-8, absolute: 1e-10 };
+    let provider = Some(&env as &dyn cfsr_core::integrate::ForceProvider);
+    cfsr_core::integrate::dopri5_advance(
+        &model,
+        &mut data,
+        provider,
+        0.0,
+        0.05,
+        &mut qa[..nq],
+        &mut va[..nv],
+        hold,
+        tol,
+        0.01,
+        1000,
+    )
+    .unwrap();
     rk4_step(
         &model,
         &mut data,
