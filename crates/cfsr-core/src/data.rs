@@ -24,8 +24,8 @@ pub struct Data {
     /// Placement of each body relative to its parent body (the base: relative to the
     /// reference frame). Every algorithm taking `q`.
     pub joint_placements: [Se3; MAX_BODIES],
-    /// Placement of each body relative to the reference frame. Every algorithm taking `q`
-    /// except the RNEA (and so the bias), which works in body coordinates only.
+    /// Placement of each body relative to the reference frame. Forward kinematics, Jacobians
+    /// and momenta; not the RNEA, ABA or CRBA, which work in body or base coordinates.
     pub placements: [Se3; MAX_BODIES],
     /// Placement of each frame relative to the reference frame. [`crate::kinematics::forward_kinematics`].
     pub frame_placements: [Se3; MAX_FRAMES],
@@ -37,12 +37,11 @@ pub struct Data {
     pub accelerations: [Motion; MAX_BODIES],
     /// Spatial force transmitted by each body's joint (body coordinates). RNEA.
     pub forces: [Force; MAX_BODIES],
-    /// Composite (subtree) inertia of each body in reference coordinates (about the
-    /// reference origin). CRBA.
+    /// Composite (subtree) inertia of each body in base coordinates (about the base origin).
+    /// CRBA.
     pub composite_inertias: [SpatialInertia; MAX_BODIES],
     /// Motion-subspace columns of every velocity coordinate in reference coordinates (spatial
-    /// motions about the reference origin). [`crate::kinematics::compute_jacobian_columns`]
-    /// and the CRBA.
+    /// motions about the reference origin). [`crate::kinematics::compute_jacobian_columns`].
     pub jacobian_columns: [Motion; MAX_NV],
     /// Generalized force output (RNEA, bias).
     pub tau: VectorNv,
@@ -57,6 +56,8 @@ pub struct Data {
     /// Centroidal momentum matrix `A_G` (rows `[linear; angular]`, about the CoM, reference
     /// axes).
     pub centroidal_matrix: Matrix6xNv,
+    pub(crate) base_relative: [Se3; MAX_BODIES],
+    pub(crate) base_columns: [Motion; MAX_NV],
     pub(crate) articulated: [ArticulatedInertia; MAX_BODIES],
     pub(crate) articulated_bias: [Force; MAX_BODIES],
     pub(crate) aba_u: [Force; MAX_BODIES],
@@ -92,6 +93,8 @@ impl Data {
             coriolis_matrix: MatrixNv::zeros(),
             jacobian: Matrix6xNv::zeros(),
             centroidal_matrix: Matrix6xNv::zeros(),
+            base_relative: [Se3::identity(); MAX_BODIES],
+            base_columns: [Motion::zero(); MAX_NV],
             articulated: [ArticulatedInertia::default(); MAX_BODIES],
             articulated_bias: [Force::zero(); MAX_BODIES],
             aba_u: [Force::zero(); MAX_BODIES],

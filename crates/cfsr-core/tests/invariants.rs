@@ -407,3 +407,25 @@ fn t17_coupling_block_finite_as_com_approaches_base_origin() {
     assert!(norms.iter().all(|n| n.is_finite() && *n < 1e3));
     assert!((norms[0] - norms[2]).abs() < 1e-9 * norms[0]);
 }
+
+#[test]
+fn dynamics_are_independent_of_and_accurate_at_large_base_positions() {
+    // H, the bias and the ABA do not depend on where the base is (inertial reference frame);
+    // the base-coordinate recursions keep full accuracy even at orbital distances.
+    for model in models() {
+        let mut data = Data::new();
+        let (q, v) = random_state(&model, 700);
+        let tau = Rng(3).vector(model.nv(), 2.0);
+        let mut far = q.clone();
+        far[..3].copy_from_slice(&[6.9e6, -2.0e6, 1.0e6]);
+        let h_near = mass_matrix(&model, &mut data, &q);
+        let h_far = mass_matrix(&model, &mut data, &far);
+        assert!(rel_err(&h_far, &h_near) < 1e-12, "H: {}", rel_err(&h_far, &h_near));
+        let a_near = aba(&model, &mut data, &q, &v, &tau, &RootMotion::INERTIAL, None).unwrap().to_vec();
+        let a_far = aba(&model, &mut data, &far, &v, &tau, &RootMotion::INERTIAL, None).unwrap().to_vec();
+        assert!(rel_err_vec(&a_far, &a_near) < 1e-12, "ABA: {}", rel_err_vec(&a_far, &a_near));
+        let b_near = bias_forces(&model, &mut data, &q, &v, &RootMotion::INERTIAL).unwrap().to_vec();
+        let b_far = bias_forces(&model, &mut data, &far, &v, &RootMotion::INERTIAL).unwrap().to_vec();
+        assert!(rel_err_vec(&b_far, &b_near) < 1e-12);
+    }
+}

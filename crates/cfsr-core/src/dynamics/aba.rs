@@ -3,7 +3,7 @@ use nalgebra::Vector6;
 use crate::{
     config::check_vector,
     dynamics::{base_wrench, write_public6, ExternalForces, RootMotion},
-    kinematics::{base_twist, update_placements},
+    kinematics::{base_twist, update_base_relative_placements},
     spatial::Motion,
     Data, Error, Model, Result,
 };
@@ -13,10 +13,10 @@ use crate::{
 /// about the base origin in base axes, then joint efforts), external forces `fext` and the
 /// reference frame moving as `root`. Result in `data.ddq` (first nv entries, returned).
 ///
-/// The recursion of §8.4 is evaluated in reference-frame coordinates (as Pinocchio's ABA
-/// does in world coordinates): `crm`/`crf` are covariant, so it is the same algorithm with
-/// every quantity mapped by `X_{T←i}`; articulated inertias then accumulate into the parent
-/// without a Plücker transform. The motion subspaces `S_i` become `X_{T←i} S_i`.
+/// The recursion of §8.4 is evaluated in base coordinates: `crm`/`crf` are covariant, so it
+/// is the same algorithm with every quantity mapped by `X_{B←i}`; articulated inertias then
+/// accumulate into the parent without a Plücker transform, and no large reference-frame
+/// translation enters (the result is as accurate far from the reference origin as near it).
 pub fn aba<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -26,7 +26,7 @@ pub fn aba<'d>(
     root: &RootMotion,
     fext: Option<&ExternalForces>,
 ) -> Result<&'d [f64]> {
-    let base = update_placements(model, data, q)?;
+    let base = update_base_relative_placements(model, data, q)?;
     check_vector("v", v, model.nv())?;
     check_vector("tau", tau, model.nv())?;
     root.check()?;
@@ -37,13 +37,13 @@ pub fn aba<'d>(
     let joints = model.joints();
 
     // Pass 1: velocities, velocity-product accelerations, rigid-body bias forces.
-    let nub = base.act_motion(&base_twist(v));
-    let v0 = root.velocity + nub;
+    let nub = base_twist(v);
+    let v0 = base.act_inv_motion(&root.velocity) + nub;
     data.aba_v[0] = v0;
     data.aba_c[0] = v0.cross_motion(&nub);
     for (k, joint) in joints.iter().enumerate() {
         let i = k + 1;
-        let s = data.placements[i].act_motion(&joint.motion_subspace());
+        let s = data.base_relative[i].act_motion(&joint.motion_subspace());
         let vj = s * v[6 + k];
         let vi = data.aba_v[joint.parent] + vj;
         data.aba_s[i] = s;
@@ -52,11 +52,11 @@ pub fn aba<'d>(
     }
     for (i, body) in bodies.iter().enumerate() {
         let vi = data.aba_v[i];
-        let inertia = body.inertia.act(&data.placements[i]);
+        let inertia = body.inertia.act(&data.base_relative[i]);
         data.articulated[i] = inertia.to_articulated();
         let mut p = vi.cross_force(&inertia.mul_motion(&vi));
         if let Some(f) = fext {
-            p -= data.placements[i].act_force(&f.forces[i]);
+            p -= data.base_relative[i].act_force(&f.forces[i]);
         }
         data.articulated_bias[i] = p;
     }
@@ -83,7 +83,7 @@ pub fn aba<'d>(
     }
 
     // Base: a_0 = I_A0⁻¹ (Q_0 − p_A0) (PHYSICS.md §8.4 with S_0 = E6).
-    let u0 = base.act_force(&base_wrench(tau)) - data.articulated_bias[0];
+    let u0 = base_wrench(tau) - data.articulated_bias[0];
     let chol = data.articulated[0]
         .to_matrix()
         .cholesky()
@@ -91,7 +91,7 @@ pub fn aba<'d>(
     let a0v =
         chol.solve(&Vector6::new(u0.angular.x, u0.angular.y, u0.angular.z, u0.linear.x, u0.linear.y, u0.linear.z));
     let a0 = Motion::new(a0v.fixed_rows::<3>(0).into_owned(), a0v.fixed_rows::<3>(3).into_owned());
-    let nudot_b = base.act_inv_motion(&(a0 - root.acceleration - data.aba_c[0]));
+    let nudot_b = a0 - base.act_inv_motion(&root.acceleration) - data.aba_c[0];
     data.aba_a[0] = a0;
 
     // Pass 3: accelerations, base to leaves.

@@ -23,6 +23,19 @@ pub(crate) fn update_joint_placements(model: &Model, data: &mut Data, q: &[f64])
     Ok(base)
 }
 
+/// Validates `q`, fills `data.joint_placements` and the placement of every body relative to
+/// the base (`data.base_relative`, composed from the identity so that no large reference
+/// translation enters: the ABA and CRBA work in these coordinates to stay well conditioned
+/// wherever the base is). Returns the base placement.
+pub(crate) fn update_base_relative_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
+    let base = update_joint_placements(model, data, q)?;
+    data.base_relative[0] = Se3::identity();
+    for (k, joint) in model.joints().iter().enumerate() {
+        data.base_relative[k + 1] = data.base_relative[joint.parent] * data.joint_placements[k + 1];
+    }
+    Ok(base)
+}
+
 /// Validates `q` and fills `data.joint_placements` and `data.placements` (PHYSICS.md §6.1).
 /// Returns the base placement.
 pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {

@@ -16,4 +16,4 @@ pub use forward::{forward_kinematics, forward_kinematics_velocity};
 pub use frame::{frame_acceleration_drift, frame_velocity};
 pub use jacobian::{body_com_jacobian, compute_jacobian_columns, frame_jacobian, ReferenceFrame};
 
-pub(crate) use forward::{base_twist, update_joint_placements, update_placements};
+pub(crate) use forward::{base_twist, update_base_relative_placements, update_joint_placements};

@@ -62,7 +62,7 @@ pub fn paper_model(model: &Model, data: &mut Data, q: &[f64], v: &[f64], out: &m
     let nv = model.nv();
     out.nv = nv;
     crba(model, data, q)?;
-    let r = data.placements[0].rotation;
+    let r = data.joint_placements[0].rotation;
     out.h_t = data.mass_matrix;
     rotate_base_rows(&mut out.h_t, &r, nv);
     out.h_t = out.h_t.transpose();
