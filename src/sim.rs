@@ -4,7 +4,7 @@
 use crate::core::{
     config::check_vector,
     dynamics::{kinetic_energy, momentum},
-    integrate::{rk4_step, ForceProvider},
+    integrate::{dopri5_advance, rk4_step, ForceProvider, Tolerances},
     kinematics::center_of_mass,
     orbit::Environment,
     Data, Error, Model,
@@ -12,6 +12,15 @@ use crate::core::{
 
 /// What a control law writes: `tau(t, q, v)` in the public layout.
 pub type Control<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), Error> + 'a;
+
+/// How each `dt` is integrated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator {
+    /// One fixed RK4 step (PHYSICS.md §11).
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) sub-steps with error control, for long coasts.
+    Dopri5(Tolerances),
+}
 
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,6 +57,9 @@ pub struct Simulator {
     data: Box<Data>,
     environment: Option<Environment>,
     dt: f64,
+    integrator: Integrator,
+    /// Last adaptive sub-step (s), the first guess of the next one.
+    adaptive_step: f64,
     t: f64,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -71,6 +83,8 @@ impl Simulator {
             data: Box::new(Data::new()),
             environment,
             dt,
+            integrator: Integrator::Rk4,
+            adaptive_step: dt,
             t: 0.0,
             q_next: q.clone(),
             v_next: v.clone(),
@@ -92,9 +106,43 @@ impl Simulator {
         Ok(())
     }
 
-    /// One RK4 step of `dt` under `control` (evaluated at the stage times).
+    /// Chooses the integrator (RK4 by default).
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.integrator = integrator;
+    }
+
+    /// The integrator in use.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+
+    /// Advances by `dt` under `control` (evaluated at the stage times): one RK4 step, or
+    /// adaptive DP5(4) sub-steps meeting the tolerances.
     pub fn step(&mut self, control: &mut Control<'_>) -> Result<(), Error> {
         let env = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
+        if let Integrator::Dopri5(tolerances) = self.integrator {
+            // Integrate a copy in place, so a failed step leaves the state unchanged.
+            self.q_next.copy_from_slice(&self.q);
+            self.v_next.copy_from_slice(&self.v);
+            let stats = dopri5_advance(
+                &self.model,
+                &mut self.data,
+                env,
+                self.t,
+                self.t + self.dt,
+                &mut self.q_next,
+                &mut self.v_next,
+                |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| control(t, q, v, tau),
+                tolerances,
+                self.adaptive_step,
+                1_000_000,
+            );
+            self.adaptive_step = stats?.last_step;
+            std::mem::swap(&mut self.q, &mut self.q_next);
+            std::mem::swap(&mut self.v, &mut self.v_next);
+            self.t += self.dt;
+            return Ok(());
+        }
         rk4_step(
             &self.model,
             &mut self.data,

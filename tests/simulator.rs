@@ -259,3 +259,33 @@ fn reset_rejects_non_finite_state() {
     assert_eq!(sim.t(), 0.0);
     assert!(Simulator::new(ur5(), None, f64::NAN).is_err());
 }
+
+#[test]
+fn adaptive_integrator_matches_rk4_and_keeps_state_on_failure() {
+    use cfsr::core::integrate::Tolerances;
+    use cfsr::sim::Integrator;
+    let model = cfsr::core::robots::default_servicer().unwrap();
+    let mut q = vec![0.0; model.nq()];
+    cfsr::core::config::random_configuration(&model, 5, &mut q).unwrap();
+    let v: Vec<f64> = (0..model.nv()).map(|k| 0.05 * ((k as f64) - 6.0)).collect();
+    let mut zero = |_: f64, _: &[f64], _: &[f64], tau: &mut [f64]| -> Result<(), cfsr::core::Error> {
+        tau.fill(0.0);
+        Ok(())
+    };
+    let mut fine = Simulator::new(model.clone(), None, 0.001).unwrap();
+    fine.reset(&q, &v, 0.0).unwrap();
+    fine.run(2.0, &mut zero, 1000).unwrap();
+    let mut adaptive = Simulator::new(model, None, 0.5).unwrap();
+    adaptive.set_integrator(Integrator::Dopri5(Tolerances { relative: 1e-11, absolute: 1e-12 }));
+    adaptive.reset(&q, &v, 0.0).unwrap();
+    adaptive.run(2.0, &mut zero, 1).unwrap();
+    let dq = adaptive.q().iter().zip(fine.q()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(dq < 1e-8, "DP5(4) vs RK4 at 1 ms: {dq:e}");
+    // A failing control leaves the adaptive state untouched.
+    let before = adaptive.q().to_vec();
+    let mut failing = |_: f64, _: &[f64], _: &[f64], _: &mut [f64]| -> Result<(), cfsr::core::Error> {
+        Err(cfsr::core::Error::NonFinite { what: "tau", index: 0 })
+    };
+    assert!(adaptive.step(&mut failing).is_err());
+    assert_eq!(adaptive.q(), &before[..]);
+}

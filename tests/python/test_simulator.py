@@ -314,16 +314,31 @@ def test_exception_propagates_from_run(servicer):
     assert sim.t == pytest.approx(0.04)
 
 
+def test_adaptive_integrator_long_coast(block):
+    # rk45: a 6000 s coast in 60 s outputs, each integrated by adaptive DP5(4) sub-steps.
+    orbit = cfsr.Orbit.circular(altitude=500e3)
+    env = cfsr.Environment(orbit=orbit, relative_gravity="linear", gravity_gradient=False)
+    sim = cfsr.Simulator(block, environment=env, dt=60.0, integrator="rk45", rtol=1e-12, atol=1e-12)
+    r0 = [10.0, -20.0, 5.0]
+    v0 = [0.01, -0.02, 0.005]
+    sim.reset(r0 + IDENTITY_QUAT, v0 + [0.0, 0.0, 0.0])
+    out = sim.run(6000.0)
+    assert out["q"].shape[0] == 101
+    expected = clohessy_wiltshire(orbit.mean_motion, 6000.0, r0, v0)
+    assert np.max(np.abs(sim.q[:3] - expected)) < 1e-6
+
+
 # ---------------------------------------------------------------------------------------------
 # (e) argument errors
 
 
 def test_integrator_names(block):
     assert cfsr.Simulator(block, integrator="rk4").integrator == "rk4"
-    with pytest.raises(ValueError, match="not available yet"):
-        cfsr.Simulator(block, integrator="rk45")
+    assert cfsr.Simulator(block, integrator="rk45").integrator == "rk45"
     with pytest.raises(ValueError, match="rk4"):
         cfsr.Simulator(block, integrator="euler")
+    with pytest.raises(ValueError, match="rtol"):
+        cfsr.Simulator(block, integrator="rk45", rtol=-1.0)
 
 
 def test_bad_arguments(block, servicer):

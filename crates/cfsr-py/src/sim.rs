@@ -5,11 +5,12 @@
 //! callable runs inside the core's RK4 stages; an exception it raises is stored, the step is
 //! stopped with a (never shown) core error, and the stored exception is raised again.
 
+use cfsr::core::integrate::Tolerances;
 use cfsr::core::orbit::{
     Environment as CoreEnvironment, KeplerianElements, RelativeGravity, TargetOrbit, EARTH_MU, EARTH_RADIUS,
 };
 use cfsr::core::{Error, MAX_NQ, MAX_NV};
-use cfsr::sim::{Control, Recording, Simulator as CoreSimulator, Stop};
+use cfsr::sim::{Control, Integrator, Recording, Simulator as CoreSimulator, Stop};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -252,7 +253,9 @@ const CALLBACK_FAILED: Error = Error::NonFinite { what: "tau returned by control
 /// radial out, y along-track, z orbit normal; origin at the target), so q and v are relative
 /// to the target; without one it is inertial.
 ///
-/// Starts at the neutral configuration, at rest, t = 0. ``integrator``: only ``"rk4"``.
+/// Starts at the neutral configuration, at rest, t = 0. ``integrator``: ``"rk4"`` (one
+/// fixed RK4 step per ``dt``) or ``"rk45"`` (adaptive Dormand–Prince 5(4) sub-steps per ``dt``
+/// meeting ``rtol``/``atol``, for long coasts).
 #[pyclass(module = "cfsr", name = "Simulator")]
 pub struct Simulator {
     sim: CoreSimulator,
@@ -370,34 +373,41 @@ fn check_stop_distance(d: Option<f64>) -> PyResult<Option<f64>> {
 impl Simulator {
     #[new]
     #[pyo3(
-        signature = (robot, environment=None, dt=0.01, integrator="rk4".to_owned()),
-        text_signature = "(robot, environment=None, dt=0.01, integrator='rk4')"
+        signature = (robot, environment=None, dt=0.01, integrator="rk4".to_owned(), rtol=1e-10, atol=1e-12),
+        text_signature = "(robot, environment=None, dt=0.01, integrator='rk4', rtol=1e-10, atol=1e-12)"
     )]
     fn py_new(
         robot: &Bound<'_, Robot>,
         environment: Option<&Bound<'_, Environment>>,
         dt: f64,
         integrator: String,
+        rtol: f64,
+        atol: f64,
     ) -> PyResult<Self> {
-        match integrator.as_str() {
-            "rk4" => {}
+        let integrator = match integrator.as_str() {
+            "rk4" => Integrator::Rk4,
             "rk45" => {
-                return Err(PyValueError::new_err(
-                    "integrator \"rk45\" (adaptive Runge-Kutta-Fehlberg) is not available yet; use \"rk4\"",
-                ))
+                if !(rtol.is_finite() && atol.is_finite() && rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0) {
+                    return Err(PyValueError::new_err(format!(
+                        "`rtol` and `atol` must be finite, >= 0 and not both 0, got {rtol}, {atol}"
+                    )));
+                }
+                Integrator::Dopri5(Tolerances { relative: rtol, absolute: atol })
             }
             other => {
                 return Err(PyValueError::new_err(format!(
-                    "unknown integrator {other:?}: the available integrator is \"rk4\""
+                    "unknown integrator {other:?}: use \"rk4\" (fixed step) or \"rk45\" (adaptive Dormand-Prince 5(4))"
                 )))
             }
-        }
+        };
         if !(dt.is_finite() && dt > 0.0) {
             return Err(PyValueError::new_err(format!("`dt` must be a finite step > 0 s, got {dt}")));
         }
         let model = (*robot.get().model).clone();
         let environment = environment.map(|e| e.get().inner);
-        CoreSimulator::new(model, environment, dt).map(|sim| Self { sim }).map_err(core_err)
+        let mut sim = CoreSimulator::new(model, environment, dt).map_err(core_err)?;
+        sim.set_integrator(integrator);
+        Ok(Self { sim })
     }
 
     /// Sets the state and the clock: ``q`` (nq,), ``v`` (nv,; zeros if None), ``t`` (s).
@@ -415,7 +425,7 @@ impl Simulator {
         self.sim.reset(q, v, t).map_err(core_err)
     }
 
-    /// One RK4 step of ``dt``. ``tau``: None (zero input), an array (nv,) held over the step,
+    /// Advances by ``dt`` (one RK4 step, or adaptive DP5(4) sub-steps with ``"rk45"``). ``tau``: None (zero input), an array (nv,) held over the step,
     /// or a callable ``f(t, q, v) -> (nv,)`` evaluated at the four RK4 stage times (t, t +
     /// dt/2 twice, t + dt) with the stage states. An exception raised by the callable
     /// propagates and leaves the state unchanged; wrong lengths and NaN/Inf raise
@@ -492,10 +502,13 @@ impl Simulator {
         self.sim.dt()
     }
 
-    /// The integrator's name (``"rk4"``).
+    /// The integrator's name (``"rk4"`` or ``"rk45"``).
     #[getter]
     fn integrator(&self) -> &'static str {
-        "rk4"
+        match self.sim.integrator() {
+            Integrator::Rk4 => "rk4",
+            Integrator::Dopri5(_) => "rk45",
+        }
     }
 
     /// Configuration dimension of the simulated robot.
@@ -532,12 +545,13 @@ impl Simulator {
     fn __repr__(&self) -> String {
         let m = self.sim.model();
         format!(
-            "Simulator(robot={:?}, nq={}, nv={}, environment={}, dt={} s, integrator=\"rk4\", t={} s)",
+            "Simulator(robot={:?}, nq={}, nv={}, environment={}, dt={} s, integrator=\"{}\", t={} s)",
             m.name(),
             m.nq(),
             m.nv(),
             self.environment().map_or("None".to_owned(), |e| e.__repr__()),
             self.sim.dt(),
+            self.integrator(),
             self.sim.t()
         )
     }

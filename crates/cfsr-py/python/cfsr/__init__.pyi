@@ -202,7 +202,7 @@ class Recording(TypedDict):
     stop: Literal["duration", "non_finite", "target_distance"]
 
 class Simulator:
-    """Fixed-step RK4 simulation of a copy of ``robot``, in free space (environment=None,
+    """RK4 (or adaptive DP5(4)) simulation of a copy of ``robot``, in free space (environment=None,
     inertial reference frame) or relative to a target (q, v relative to its Hill LVLH frame:
     x radial out, y along-track, z orbit normal). Layouts as Robot; starts neutral, at rest, t = 0.
     """
@@ -212,9 +212,12 @@ class Simulator:
         robot: Robot,
         environment: Optional[Environment] = None,
         dt: float = 0.01,
-        integrator: Literal["rk4"] = "rk4",
+        integrator: Literal["rk4", "rk45"] = "rk4",
+        rtol: float = 1e-10,
+        atol: float = 1e-12,
     ) -> None:
-        """dt in s (> 0); integrator: only "rk4" ("rk45" is not available yet)."""
+        """dt in s (> 0); integrator: "rk4" (one fixed step per dt) or "rk45" (adaptive
+        Dormand-Prince 5(4) sub-steps per dt meeting rtol/atol)."""
     def reset(self, q: _ArrayLike, v: Optional[_ArrayLike] = None, t: float = 0.0) -> None:
         """Sets q (nq,), v (nv,; zeros if None) and t (s); validated first."""
     def step(self, tau: _Control = None) -> None:
