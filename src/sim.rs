@@ -49,6 +49,13 @@ pub struct Recording {
     pub momentum: Vec<[f64; 6]>,
     /// Kinetic energy relative to the reference frame (J).
     pub kinetic_energy: Vec<f64>,
+    /// Generalized force the control law applies at the sample (public layout: base force
+    /// and moment about the base origin in base axes, joint efforts).
+    pub tau: Vec<Vec<f64>>,
+    /// Inertial (ECI) position of the base origin (m); only with an environment.
+    pub base_position_eci: Vec<[f64; 3]>,
+    /// Inertial (ECI) velocity of the base origin (m/s); only with an environment.
+    pub base_velocity_eci: Vec<[f64; 3]>,
 }
 
 /// A deterministic fixed-step simulation of one robot.
@@ -172,14 +179,14 @@ impl Simulator {
         let steps = (duration / self.dt).round() as usize;
         let every = record_every.max(1);
         let mut rec = Recording::default();
-        self.record(&mut rec)?;
+        self.record(&mut rec, control)?;
         for k in 1..=steps {
             self.step(control)?;
             if self.q.iter().chain(&self.v).any(|x| !x.is_finite()) {
                 return Ok((rec, Stop::NonFinite));
             }
             if k % every == 0 || k == steps {
-                self.record(&mut rec)?;
+                self.record(&mut rec, control)?;
             }
             if let Some(d) = self.stop_distance {
                 if (self.q[0] * self.q[0] + self.q[1] * self.q[1] + self.q[2] * self.q[2]).sqrt() < d {
@@ -190,7 +197,17 @@ impl Simulator {
         Ok((rec, Stop::Duration))
     }
 
-    fn record(&mut self, rec: &mut Recording) -> Result<(), Error> {
+    fn record(&mut self, rec: &mut Recording, control: &mut Control<'_>) -> Result<(), Error> {
+        let mut tau = vec![0.0; self.model.nv()];
+        control(self.t, &self.q, &self.v, &mut tau)?;
+        rec.tau.push(tau);
+        if let Some(env) = &self.environment {
+            let base = crate::core::config::base_placement(&self.model, &self.q)?;
+            let p_dot = base.rotation * nalgebra::Vector3::new(self.v[0], self.v[1], self.v[2]);
+            let (r, v) = env.orbit.state(self.t).to_inertial(&base.translation, &p_dot);
+            rec.base_position_eci.push(r.into());
+            rec.base_velocity_eci.push(v.into());
+        }
         let com = center_of_mass(&self.model, &mut self.data, &self.q)?;
         let h = momentum(&self.model, &mut self.data, &self.q, &self.v)?;
         let e = kinetic_energy(&self.model, &mut self.data, &self.q, &self.v)?;

@@ -187,7 +187,8 @@ fn run_records_and_stops_on_duration() {
     assert!((rec.t[1] - 7.0 * dt).abs() < 1e-12 && (rec.t[14] - 98.0 * dt).abs() < 1e-12);
     assert_eq!(*rec.t.last().unwrap(), sim.t());
     assert!((sim.t() - 1.0).abs() < 1e-12);
-    assert_eq!(calls, 4 * 100, "control once per RK4 stage");
+    assert_eq!(calls, 4 * 100 + rec.t.len(), "control once per RK4 stage and once per sample (recorded tau)");
+    assert_eq!(rec.tau.len(), rec.t.len());
     let mut zero = |_: f64, _: &[f64], _: &[f64], tau: &mut [f64]| {
         tau.fill(0.0);
         Ok(())
@@ -288,4 +289,35 @@ fn adaptive_integrator_matches_rk4_and_keeps_state_on_failure() {
     };
     assert!(adaptive.step(&mut failing).is_err());
     assert_eq!(adaptive.q(), &before[..]);
+}
+
+#[test]
+fn recording_reports_applied_tau_and_inertial_base_states() {
+    use cfsr::core::orbit::{Environment, RelativeGravity, TargetOrbit, EARTH_RADIUS};
+    let orbit = TargetOrbit::circular(EARTH_RADIUS + 500e3).unwrap();
+    let env = Environment { orbit, relative_gravity: RelativeGravity::Nonlinear, gravity_gradient: true };
+    let mut sim = Simulator::new(cfsr::core::robots::default_servicer().unwrap(), Some(env), 0.05).unwrap();
+    let mut q = sim.q().to_vec();
+    q[..3].copy_from_slice(&[5.0, -3.0, 1.0]);
+    let mut v = vec![0.0; sim.model().nv()];
+    v[1] = 0.02;
+    sim.reset(&q, &v, 0.0).unwrap();
+    let mut push = |t: f64, _: &[f64], _: &[f64], tau: &mut [f64]| {
+        tau.fill(0.0);
+        tau[0] = 0.5 + t;
+        Ok(())
+    };
+    let (rec, _) = sim.run(1.0, &mut push, 10).unwrap();
+    for (k, t) in rec.t.iter().enumerate() {
+        assert!((rec.tau[k][0] - (0.5 + t)).abs() < 1e-15);
+        // ECI base position = R_t + C_IT p, independently from the orbit's state.
+        let s = orbit.state(*t);
+        let p = nalgebra::Vector3::new(rec.q[k][0], rec.q[k][1], rec.q[k][2]);
+        let expect = s.position_eci + s.lvlh_to_eci * p;
+        let got = nalgebra::Vector3::from(rec.base_position_eci[k]);
+        assert!((got - expect).norm() < 1e-6, "{got:?} vs {expect:?}");
+        // |V| close to the target's orbital speed (relative motion ~ cm/s).
+        let speed = nalgebra::Vector3::from(rec.base_velocity_eci[k]).norm();
+        assert!((speed - s.velocity_eci.norm()).abs() < 0.1);
+    }
 }

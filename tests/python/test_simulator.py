@@ -428,6 +428,7 @@ def test_run_shapes_and_record_every(servicer):
         "com": (n, 3),
         "momentum": (n, 6),
         "kinetic_energy": (n,),
+        "tau": (n, nv),
     }
     np.testing.assert_allclose(out["t"], [0.0, 0.3, 0.6, 0.9, 1.0], atol=1e-12)
     assert all(out[k].dtype == np.float64 for k in shapes)
@@ -479,3 +480,21 @@ def test_stop_non_finite():
     assert out["stop"] == "non_finite"
     assert sim.v[0] == np.inf and np.all(np.isfinite(sim.q))
     assert out["t"].shape == (1,)  # only the initial state is recorded
+
+
+def test_run_reports_applied_tau_and_inertial_states(servicer):
+    env = cfsr.Environment(orbit=cfsr.Orbit.circular(altitude=500e3), relative_gravity="nonlinear")
+    sim = cfsr.Simulator(servicer, environment=env, dt=0.05)
+    q = servicer.neutral()
+    q[:3] = [5.0, -3.0, 1.0]
+    sim.reset(q)
+    out = sim.run(1.0, control=lambda t, q, v: np.full(servicer.nv, 0.1 + t), record_every=5)
+    n = out["t"].shape[0]
+    assert out["tau"].shape == (n, servicer.nv)
+    np.testing.assert_allclose(out["tau"][:, 0], 0.1 + out["t"], rtol=0, atol=1e-15)
+    assert out["base_position_eci"].shape == (n, 3) and out["base_velocity_eci"].shape == (n, 3)
+    state = env.orbit.state(out["t"][-1])
+    expected = state["position_eci"] + state["lvlh_to_eci"] @ out["q"][-1, :3]
+    np.testing.assert_allclose(out["base_position_eci"][-1], expected, rtol=0, atol=1e-6)
+    free = cfsr.Simulator(servicer, dt=0.05).run(0.1)
+    assert "base_position_eci" not in free and free["tau"].shape == (3, servicer.nv)

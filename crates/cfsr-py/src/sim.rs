@@ -446,7 +446,9 @@ impl Simulator {
     /// ``q`` (N, nq); ``v`` (N, nv); ``com`` (N, 3) system CoM (m); ``momentum`` (N, 6)
     /// [linear (kg m/s); angular about the reference origin (kg m^2/s)], reference axes,
     /// relative to the reference frame; ``kinetic_energy`` (N,) relative to the reference frame
-    /// (J); and ``stop``: ``"duration"``, ``"non_finite"`` or ``"target_distance"``. The
+    /// (J); ``tau`` (N, nv) the generalized force applied at each sample; with an environment
+    /// ``base_position_eci`` and ``base_velocity_eci`` (N, 3) of the base origin (m, m/s); and
+    /// ``stop``: ``"duration"``, ``"non_finite"`` or ``"target_distance"``. The
     /// simulator keeps the final state (a callable's exception propagates and leaves the
     /// state of the last completed step).
     #[pyo3(signature = (duration, control=None, record_every=1))]
@@ -474,6 +476,11 @@ impl Simulator {
         d.set_item("com", rows(py, &rec.com))?;
         d.set_item("momentum", rows(py, &rec.momentum))?;
         d.set_item("kinetic_energy", array1(py, &rec.kinetic_energy))?;
+        d.set_item("tau", vec_rows(py, &rec.tau, nv))?;
+        if self.sim.environment().is_some() {
+            d.set_item("base_position_eci", rows(py, &rec.base_position_eci))?;
+            d.set_item("base_velocity_eci", rows(py, &rec.base_velocity_eci))?;
+        }
         d.set_item("stop", stop_name(stop))?;
         Ok(d)
     }

@@ -2,6 +2,7 @@
 
 import os
 from typing import Callable, Dict, List, Literal, Optional, Sequence, TypedDict, Union
+from typing_extensions import NotRequired
 
 import numpy as np
 import numpy.typing as npt
@@ -199,6 +200,12 @@ class Recording(TypedDict):
     """(N, 6) [linear (kg m/s); angular about the reference origin (kg m^2/s)], reference axes."""
     kinetic_energy: _F64
     """(N,) kinetic energy relative to the reference frame (J)."""
+    tau: _F64
+    """(N, nv) generalized force applied at each sample (base force, moment, joint efforts)."""
+    base_position_eci: NotRequired[_F64]
+    """(N, 3) inertial position of the base origin (m); only with an environment."""
+    base_velocity_eci: NotRequired[_F64]
+    """(N, 3) inertial velocity of the base origin (m/s); only with an environment."""
     stop: Literal["duration", "non_finite", "target_distance"]
 
 class Simulator:
