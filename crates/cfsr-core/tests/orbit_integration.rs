@@ -49,29 +49,40 @@ fn leo() -> TargetOrbit {
     TargetOrbit::circular(EARTH_RADIUS + 500e3).unwrap()
 }
 
+/// Initial relative state of the CW tests: position (m) and velocity (m/s), Hill axes.
+const CW_START: [f64; 6] = [10.0, -5.0, 3.0, 0.01, -0.02, 0.005];
+
+/// A 300 kg rigid chaser (CoM at its origin) under linear differential gravity, no gravity
+/// gradient: its position must follow the Clohessy–Wiltshire closed form.
+fn cw_chaser() -> (Model, Environment) {
+    let inertia = Matrix3::from_diagonal(&Vector3::new(50.0, 60.0, 70.0));
+    let body = Body::new(&Name::new("chaser").unwrap(), 300.0, Vector3::zeros(), inertia).unwrap();
+    let env = Environment { orbit: leo(), relative_gravity: RelativeGravity::Linear, gravity_gradient: false };
+    (Model::new("chaser", "chaser", body).unwrap(), env)
+}
+
+/// The CW closed form (PHYSICS.md §9.3, Hill axes) from [`CW_START`].
+fn cw_position(n: f64, t: f64) -> Vector3<f64> {
+    let [x0, y0, z0, u0, v0, w0] = CW_START;
+    let (s, c) = (n * t).sin_cos();
+    Vector3::new(
+        (4.0 - 3.0 * c) * x0 + s / n * u0 + 2.0 / n * (1.0 - c) * v0,
+        6.0 * (s - n * t) * x0 + y0 - 2.0 / n * (1.0 - c) * u0 + (4.0 * s - 3.0 * n * t) / n * v0,
+        c * z0 + s / n * w0,
+    )
+}
+
 #[test]
 fn t8_single_body_follows_clohessy_wiltshire() {
-    let body = Body::new(
-        &Name::new("chaser").unwrap(),
-        300.0,
-        Vector3::zeros(),
-        Matrix3::from_diagonal(&Vector3::new(50.0, 60.0, 70.0)),
-    )
-    .unwrap();
-    let model = Model::new("chaser", "chaser", body).unwrap();
-    let env = Environment { orbit: leo(), relative_gravity: RelativeGravity::Linear, gravity_gradient: false };
+    let (model, env) = cw_chaser();
     let n = env.orbit.mean_motion();
-    let (x0, y0, z0, u0, v0, w0) = (10.0, -5.0, 3.0, 0.01, -0.02, 0.005);
+    let [x0, y0, z0, u0, v0, w0] = CW_START;
     let q0 = [x0, y0, z0, 0.0, 0.0, 0.0, 1.0];
     let vel = [u0, v0, w0, 0.0, 0.0, 0.0];
     let h = 0.1;
     let mut worst: f64 = 0.0;
     run(&model, Some(&env as &dyn ForceProvider), &q0, &vel, h, 6000, |t, q, _| {
-        let (s, c) = (n * t).sin_cos();
-        let x = (4.0 - 3.0 * c) * x0 + s / n * u0 + 2.0 / n * (1.0 - c) * v0;
-        let y = 6.0 * (s - n * t) * x0 + y0 - 2.0 / n * (1.0 - c) * u0 + (4.0 * s - 3.0 * n * t) / n * v0;
-        let z = c * z0 + s / n * w0;
-        worst = worst.max((Vector3::new(q[0], q[1], q[2]) - Vector3::new(x, y, z)).norm());
+        worst = worst.max((Vector3::new(q[0], q[1], q[2]) - cw_position(n, t)).norm());
     });
     eprintln!("T8 600 s at h = 0.1 s: max deviation from the CW closed form {worst:e} m");
     assert!(worst < 1e-7, "max deviation from CW {worst:e} m");
@@ -404,17 +415,9 @@ fn orbit_from_inertial_state_and_frame_conversions_round_trip() {
 #[test]
 fn dopri5_long_coast_matches_cw_with_few_steps() {
     use cfsr_core::integrate::{dopri5_advance, Tolerances};
-    let body = Body::new(
-        &Name::new("chaser").unwrap(),
-        300.0,
-        Vector3::zeros(),
-        Matrix3::from_diagonal(&Vector3::new(50.0, 60.0, 70.0)),
-    )
-    .unwrap();
-    let model = Model::new("chaser", "chaser", body).unwrap();
-    let env = Environment { orbit: leo(), relative_gravity: RelativeGravity::Linear, gravity_gradient: false };
+    let (model, env) = cw_chaser();
     let n = env.orbit.mean_motion();
-    let (x0, y0, z0, u0, v0, w0) = (10.0, -5.0, 3.0, 0.01, -0.02, 0.005);
+    let [x0, y0, z0, u0, v0, w0] = CW_START;
     let mut q = [x0, y0, z0, 0.0, 0.0, 0.0, 1.0];
     let mut v = [u0, v0, w0, 0.0, 0.0, 0.0];
     let mut data = Box::new(Data::new());
@@ -434,11 +437,7 @@ fn dopri5_long_coast_matches_cw_with_few_steps() {
         100_000,
     )
     .unwrap();
-    let (s, c) = (n * t1).sin_cos();
-    let x = (4.0 - 3.0 * c) * x0 + s / n * u0 + 2.0 / n * (1.0 - c) * v0;
-    let y = 6.0 * (s - n * t1) * x0 + y0 - 2.0 / n * (1.0 - c) * u0 + (4.0 * s - 3.0 * n * t1) / n * v0;
-    let z = c * z0 + s / n * w0;
-    let err = (Vector3::new(q[0], q[1], q[2]) - Vector3::new(x, y, z)).norm();
+    let err = (Vector3::new(q[0], q[1], q[2]) - cw_position(n, t1)).norm();
     eprintln!(
         "DP5(4) 6000 s coast: {} accepted, {} rejected steps, CW error {err:e} m",
         stats.accepted, stats.rejected
