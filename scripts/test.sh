@@ -32,7 +32,7 @@ step "Python package: pip install ./crates/cfsr-py (maturin, abi3 wheel), pytest
 .venv/bin/python -m pip install --quiet --force-reinstall --no-deps ./crates/cfsr-py
 .venv/bin/python -m pytest -q tests/python
 
-step "benchmarks compile (run them with: cargo bench --bench dynamics)"
-cargo bench --bench dynamics --locked --no-run
+step "benchmarks compile (run them with: cargo bench --bench dynamics / --bench simulation)"
+cargo bench --bench dynamics --bench simulation --locked --no-run
 
 printf '\nall test suites passed\n'
