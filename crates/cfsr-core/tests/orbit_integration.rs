@@ -198,20 +198,19 @@ fn t14_gravity_gradient_matches_point_cloud_sum() {
     assert!((formula - exact).norm() / exact.norm() < 1e-6, "{formula:?} vs {exact:?}");
 }
 
+/// An inclined, eccentric (e = 0.1) target orbit.
+const ECCENTRIC: KeplerianElements = KeplerianElements {
+    semi_major_axis: 7.2e6,
+    eccentricity: 0.1,
+    inclination: 0.9,
+    raan: 0.4,
+    argument_of_periapsis: 1.1,
+    true_anomaly: 0.3,
+};
+
 #[test]
 fn lvlh_rates_of_an_eccentric_target_equal_finite_differences() {
-    let orbit = TargetOrbit::keplerian(
-        KeplerianElements {
-            semi_major_axis: 7.2e6,
-            eccentricity: 0.1,
-            inclination: 0.9,
-            raan: 0.4,
-            argument_of_periapsis: 1.1,
-            true_anomaly: 0.3,
-        },
-        EARTH_MU,
-    )
-    .unwrap();
+    let orbit = TargetOrbit::keplerian(ECCENTRIC, EARTH_MU).unwrap();
     for t in [0.0, 700.0, 2500.0] {
         let s = orbit.state(t);
         let dt = 1e-2;
@@ -366,14 +365,7 @@ fn t13_point_mass_lvlh_motion_matches_encke_reference_over_one_orbit() {
 fn orbit_from_inertial_state_and_frame_conversions_round_trip() {
     use cfsr_core::orbit::{ccsds_to_hill, hill_to_ccsds};
     let cases = [
-        KeplerianElements {
-            semi_major_axis: 7.2e6,
-            eccentricity: 0.1,
-            inclination: 0.9,
-            raan: 0.4,
-            argument_of_periapsis: 1.1,
-            true_anomaly: 0.3,
-        },
+        ECCENTRIC,
         KeplerianElements {
             semi_major_axis: 6.9e6,
             eccentricity: 0.0,
