@@ -118,3 +118,36 @@ fn a_run_that_fails_still_leaves_a_finished_mcap_file() {
     assert!(messages > 0);
     std::fs::remove_file(&path).unwrap();
 }
+
+#[test]
+fn a_live_run_steps_switches_mode_and_ends_like_the_batch_run() {
+    use cfsr::mission::MissionRun;
+    let mut s = Scenario::default_capture();
+    s.simulation.duration = 20.0;
+    let mission = Mission::new(&s).unwrap();
+    // Set before the first step, a mode is that of the whole run (and of its summary).
+    let mut run = MissionRun::new(mission.clone(), None).unwrap();
+    run.set_mode(Some("free_floating")).unwrap();
+    while !run.is_finished() {
+        run.evaluate(None).unwrap();
+        if !run.is_finished() {
+            run.advance(None).unwrap();
+        }
+    }
+    assert_eq!(run.step_index(), run.steps());
+    assert_eq!(run.finish().0, fly(&s, Some("free_floating")));
+    // Switched live at step 500 (t = 10 s): from then on the base wrench is zero.
+    let mut run = MissionRun::new(mission, None).unwrap();
+    for _ in 0..500 {
+        run.evaluate(None).unwrap();
+        run.advance(None).unwrap();
+    }
+    assert!(run.evaluate(None).unwrap().control.tau[..6].iter().any(|f| f.abs() > 1e-6));
+    run.advance(None).unwrap();
+    run.set_mode(Some("free_floating")).unwrap();
+    let sample = run.evaluate(None).unwrap();
+    assert_eq!((sample.mode, sample.control.tau[..6].iter().all(|f| *f == 0.0)), ("free_floating", true));
+    assert!(run.set_mode(Some("drifting")).unwrap_err().contains("unknown mode \"drifting\""));
+    run.advance(None).unwrap();
+    assert!(run.advance(None).unwrap_err().contains("evaluated step"), "advance needs an evaluation first");
+}

@@ -76,6 +76,7 @@ pub struct Series {
 }
 
 /// Accumulates the metrics step by step.
+#[derive(Clone)]
 pub struct Metrics {
     mass: f64,
     isp: f64,

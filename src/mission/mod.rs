@@ -5,8 +5,10 @@ mod metrics;
 mod output;
 mod runner;
 mod scenario;
+mod stepper;
 
 pub use metrics::{Metrics, Series, Summary};
 pub use output::{compare_modes, run_logged, summary_table, RunSample};
-pub use runner::{ControlHook, Mission, StepSample};
+pub use runner::{Mission, StepSample};
 pub use scenario::*;
+pub use stepper::{ControlHook, MissionRun};

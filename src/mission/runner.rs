@@ -1,25 +1,20 @@
 //! Runs a scenario: builds the robot, environment, references and controller, integrates
-//! with RK4 (controls evaluated at the stage times), and reports every step to an observer.
+//! with RK4 (controls evaluated at the stage times, [`MissionRun`]), and reports every step to
+//! an observer.
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-use super::{Metrics, Scenario, Series, Summary};
+use super::{ControlHook, MissionRun, Scenario, Series, Summary};
 use crate::core::{
     control::{
         ArmTask, BaseTrajectory, ControlOutput, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits, Mode,
         Pd, Pose, TumblingTarget,
     },
-    dynamics::rnea,
-    integrate::ForceProvider,
     kinematics::forward_kinematics,
     orbit::{Environment, KeplerianElements, RelativeGravity, TargetOrbit, EARTH_MU, EARTH_RADIUS},
     robots::default_servicer,
     Data, Model,
 };
-use crate::sim::{Simulator, Stop};
-
-/// A user control law `(t, q, v, tau)` layered on the built-in controller.
-pub type ControlHook<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), crate::core::Error> + 'a;
 
 /// The servicer's folded arm: clear of the target during the approach.
 const SERVICER_FOLDED: [f64; 7] = [0.0, 1.0, 0.0, -2.2, 0.0, 1.0, 0.0];
@@ -52,6 +47,7 @@ pub struct StepSample<'a> {
 }
 
 /// A scenario made ready to run.
+#[derive(Clone)]
 pub struct Mission {
     /// The scenario.
     pub scenario: Scenario,
@@ -76,13 +72,24 @@ fn mode_of(name: &str, hold: Pose) -> Mode {
 }
 
 impl Mission {
-    /// Builds the model, environment, references and initial state.
+    /// Builds the model (`robot.urdf`, else the default servicer with its arm folded unless
+    /// `arm.initial_joints` says otherwise), environment, references and initial state.
     pub fn new(scenario: &Scenario) -> Result<Self, String> {
         scenario.validate()?;
-        let model = match &scenario.robot.urdf {
-            Some(path) => crate::urdf::load_file(path).map_err(|e| e.to_string())?,
-            None => default_servicer().map_err(|e| e.to_string())?,
-        };
+        match &scenario.robot.urdf {
+            Some(path) => Self::with_model(scenario, crate::urdf::load_file(path).map_err(|e| e.to_string())?),
+            None => {
+                let mut folded = scenario.clone();
+                folded.arm.initial_joints.get_or_insert_with(|| SERVICER_FOLDED.to_vec());
+                Self::with_model(&folded, default_servicer().map_err(|e| e.to_string())?)
+            }
+        }
+    }
+
+    /// [`Mission::new`] flying `model` instead of the scenario's robot (`robot.urdf` is
+    /// ignored; the joints start at `arm.initial_joints`, else at zero).
+    pub fn with_model(scenario: &Scenario, model: Model) -> Result<Self, String> {
+        scenario.validate()?;
         let end_effector = match &scenario.robot.end_effector {
             Some(name) => model.frame_index(name).map_err(|e| format!("scenario: `robot.end_effector`: {e}"))?,
             None => match model.frame_index("end_effector") {
@@ -136,11 +143,7 @@ impl Mission {
         q0[..3].copy_from_slice(&b.start_position);
         q0[3..7].copy_from_slice(start.q_tb.coords.as_slice());
         let n = model.n_joints();
-        let joints: Vec<f64> = match &scenario.arm.initial_joints {
-            Some(j) => j.clone(),
-            None if scenario.robot.urdf.is_none() => SERVICER_FOLDED.to_vec(),
-            None => vec![0.0; n],
-        };
+        let joints = scenario.arm.initial_joints.clone().unwrap_or_else(|| vec![0.0; n]);
         if joints.len() != n {
             return Err(format!("scenario: `arm.initial_joints` needs {n} values, got {}", joints.len()));
         }
@@ -170,8 +173,19 @@ impl Mission {
         &self.q0
     }
 
+    /// The grasped target's motion.
+    pub fn target(&self) -> &TumblingTarget {
+        &self.target
+    }
+
+    /// End-effector position (m, reference frame) at `q`; leaves its kinematics in `data`.
+    pub(super) fn end_effector_position(&self, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>, String> {
+        forward_kinematics(&self.model, data, q).map_err(|e| e.to_string())?;
+        Ok(data.frame_placements[self.end_effector].translation)
+    }
+
     /// The mode named by the schedule at time `t` (`mode_override` replaces the schedule).
-    fn mode_name(&self, t: f64, mode_override: Option<&str>) -> String {
+    pub(super) fn mode_name(&self, t: f64, mode_override: Option<&str>) -> String {
         if let Some(m) = mode_override {
             return m.to_owned();
         }
@@ -185,7 +199,7 @@ impl Mission {
     /// The controller in force from time `t` on (modes and arm phases switch only at step
     /// boundaries; `hold` is the base pose a free-flying phase keeps, `reach_from` where the
     /// end effector was when the reach began).
-    fn controller(
+    pub(super) fn controller(
         &self,
         t: f64,
         mode: &str,
@@ -263,112 +277,23 @@ impl Mission {
         mut hook: Option<&mut ControlHook<'_>>,
         observer: &mut dyn FnMut(&StepSample) -> Result<(), String>,
     ) -> Result<(Summary, Series), String> {
-        let s = &self.scenario;
-        let model = &self.model;
-        let dt = s.simulation.dt;
-        let steps = (s.simulation.duration / dt).round() as usize;
-        let mut sim = Simulator::new(model.clone(), self.environment, dt).map_err(|e| e.to_string())?;
-        sim.reset(&self.q0, &vec![0.0; model.nv()], 0.0).map_err(|e| e.to_string())?;
-        let mut env = self.environment;
-        let mut data = Box::new(Data::new());
-        let joints0: Vec<f64> =
-            (0..model.n_joints()).map(|k| crate::core::control::joint_angle(model, &self.q0, k)).collect();
-        let base_pose =
-            |q: &[f64]| Pose { r_bt_t: Vector3::new(q[0], q[1], q[2]), q_tb: quat([q[3], q[4], q[5], q[6]]) };
-        let ee_position = |data: &mut Data, q: &[f64]| -> Result<Vector3<f64>, String> {
-            forward_kinematics(model, data, q).map_err(|e| e.to_string())?;
-            Ok(data.frame_placements[self.end_effector].translation)
-        };
-        let mut mode = self.mode_name(0.0, mode_override);
-        let mut hold = base_pose(&self.q0);
-        let mut reach_from = ee_position(&mut data, &self.q0)?;
-        let mut reaching = false;
-        let mut metrics = Metrics::new(model, mode_of(&mode, hold).name(), s.propulsion.isp);
-        let mut stop = Stop::Duration;
-        let mut control_data = Box::new(Data::new());
-        for k in 0..=steps {
-            let t = k as f64 * dt;
-            let (q, v) = (sim.q().to_vec(), sim.v().to_vec());
-            let now = self.mode_name(t, mode_override);
-            if now != mode {
-                mode = now;
-                hold = base_pose(&q);
-            }
-            if !reaching && s.arm.task == "grasp" && t >= s.arm.reach_start {
-                reaching = true;
-                reach_from = ee_position(&mut data, &q)?;
-            }
-            let controller = self.controller(t, &mode, hold, reach_from, &joints0)?;
-            let provider = env.as_ref().map(|e| e as &dyn ForceProvider);
-            let zero = vec![0.0; model.n_joints()];
-            let mut out =
-                controller.compute(model, &mut data, provider, t, &q, &v, &zero).map_err(|e| e.to_string())?;
-            if let Some(h) = hook.as_mut() {
-                h(t, &q, &v, &mut out.tau[..model.nv()]).map_err(|e| format!("control hook at t = {t} s: {e}"))?;
-            }
-            // The arm's reaction on the base, from the RNEA of the accelerations just commanded.
-            let accel = data.ddq.as_slice()[..model.nv()].to_vec();
-            let mut fext = crate::core::dynamics::ExternalForces::zero();
-            forward_kinematics(model, &mut data, &q).map_err(|e| e.to_string())?;
-            let root = match provider {
-                Some(p) => p.forces(model, &data, t, &v, &mut fext).map_err(|e| e.to_string())?,
-                None => crate::core::dynamics::RootMotion::INERTIAL,
-            };
-            rnea(model, &mut data, &q, &v, &accel, &root, Some(&fext)).map_err(|e| e.to_string())?;
-            let mut reaction = crate::core::spatial::Force::zero();
-            for (j, joint) in model.joints().iter().enumerate() {
-                if joint.parent == 0 {
-                    reaction -= data.joint_placements[j + 1].act_force(&data.forces[j + 1]);
-                }
-            }
-            let arm_reaction_b = [
-                reaction.linear.x,
-                reaction.linear.y,
-                reaction.linear.z,
-                reaction.angular.x,
-                reaction.angular.y,
-                reaction.angular.z,
-            ];
-            let ee = ee_position(&mut data, &q)?;
-            let grasp = self.target.grasp_point(t).position_t;
-            let reference = controller.base_reference(t);
-            metrics.add(t, dt, &q, &out, &ee, &grasp, reference.as_ref(), &arm_reaction_b, k == steps);
-            if k % s.simulation.log_every == 0 || k == steps {
-                let sample = StepSample {
-                    t,
-                    q: &q,
-                    v: &v,
-                    control: &out,
-                    mode: controller.mode.name(),
-                    end_effector_t: ee,
-                    grasp_point_t: grasp,
-                    target_attitude: self.target.attitude(t),
-                    arm_reaction_b,
-                    model,
-                    data: &data,
-                };
+        let log_every = self.scenario.simulation.log_every;
+        let mut run = MissionRun::new(self.clone(), mode_override)?;
+        loop {
+            let k = run.step_index();
+            let last = k == run.steps();
+            let sample = run.evaluate(hook.as_deref_mut())?;
+            if k % log_every == 0 || last {
                 observer(&sample)?;
             }
-            if k == steps {
+            if run.is_finished() {
                 break;
             }
-            let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
-                let out = controller.compute(model, &mut control_data, provider, t, q, v, &zero)?;
-                tau.copy_from_slice(&out.tau[..tau.len()]);
-                match hook.as_mut() {
-                    Some(h) => h(t, q, v, tau),
-                    None => Ok(()),
-                }
-            };
-            sim.step(&mut law).map_err(|e| format!("step at t = {t} s failed: {e}"))?;
-            if let Some(e) = env.as_mut() {
-                e.advance_target(sim.t());
-            }
-            if sim.q().iter().chain(sim.v()).any(|x| !x.is_finite()) {
-                stop = Stop::NonFinite;
+            run.advance(hook.as_deref_mut())?;
+            if run.is_finished() {
                 break;
             }
         }
-        Ok(metrics.finish(s, stop))
+        Ok(run.finish())
     }
 }

@@ -1,0 +1,284 @@
+//! A mission run advanced one step at a time: [`Mission::run_with_hook`] loops over it, and
+//! the browser page drives it frame by frame (switching the mode live with
+//! [`MissionRun::set_mode`]).
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+use super::{Metrics, Mission, Series, StepSample, Summary, MODE_NAMES};
+use crate::core::{
+    control::{joint_angle, ControlOutput, Controller, Pose},
+    dynamics::{rnea, ExternalForces, RootMotion},
+    integrate::ForceProvider,
+    kinematics::forward_kinematics,
+    orbit::Environment,
+    spatial::Force,
+    Data,
+};
+use crate::sim::{Simulator, Stop};
+
+/// A user control law `(t, q, v, tau)` layered on the built-in controller: it receives the
+/// built-in generalized force in `tau` and may change or replace it.
+pub type ControlHook<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), crate::core::Error> + 'a;
+
+/// What the controller did at the current step (set by [`MissionRun::evaluate`]).
+struct Evaluation {
+    controller: Controller,
+    out: ControlOutput,
+    end_effector_t: Vector3<f64>,
+    grasp_point_t: Vector3<f64>,
+    arm_reaction_b: [f64; 6],
+}
+
+/// A scenario being flown: the simulator state, the mode in force, and the metrics so far.
+///
+/// Each step is [`evaluate`](Self::evaluate) (controller at the current state, recorded in
+/// the metrics) then [`advance`](Self::advance) (one RK4 step with that controller evaluated
+/// at the stage times) until [`is_finished`](Self::is_finished).
+pub struct MissionRun {
+    mission: Mission,
+    mode_override: Option<String>,
+    sim: Simulator,
+    environment: Option<Environment>,
+    data: Box<Data>,
+    control_data: Box<Data>,
+    joints0: Vec<f64>,
+    mode: String,
+    hold: Pose,
+    reach_from: Vector3<f64>,
+    reaching: bool,
+    metrics: Metrics,
+    step: usize,
+    steps: usize,
+    stop: Option<Stop>,
+    evaluation: Option<Evaluation>,
+}
+
+/// The base pose in `q`.
+pub(super) fn base_pose(q: &[f64]) -> Pose {
+    Pose {
+        r_bt_t: Vector3::new(q[0], q[1], q[2]),
+        q_tb: UnitQuaternion::new_normalize(Quaternion::new(q[6], q[3], q[4], q[5])),
+    }
+}
+
+/// Checks a mode name against [`MODE_NAMES`].
+pub(super) fn check_mode(name: &str) -> Result<(), String> {
+    if MODE_NAMES.contains(&name) {
+        Ok(())
+    } else {
+        Err(format!("unknown mode {name:?}: expected one of {MODE_NAMES:?}"))
+    }
+}
+
+impl MissionRun {
+    /// Starts `mission` at t = 0 (in `mode_override` throughout if given, else on the
+    /// scenario's schedule).
+    pub fn new(mission: Mission, mode_override: Option<&str>) -> Result<Self, String> {
+        if let Some(m) = mode_override {
+            check_mode(m)?;
+        }
+        let model = mission.model();
+        let dt = mission.scenario.simulation.dt;
+        let steps = (mission.scenario.simulation.duration / dt).round() as usize;
+        let environment = mission.environment().copied();
+        let mut sim = Simulator::new(model.clone(), environment, dt).map_err(|e| e.to_string())?;
+        sim.reset(mission.initial_configuration(), &vec![0.0; model.nv()], 0.0).map_err(|e| e.to_string())?;
+        let q0 = mission.initial_configuration();
+        let joints0 = (0..model.n_joints()).map(|k| joint_angle(model, q0, k)).collect();
+        let mut data = Box::new(Data::new());
+        let reach_from = mission.end_effector_position(&mut data, q0)?;
+        let mode = mission.mode_name(0.0, mode_override);
+        let hold = base_pose(q0);
+        let metrics = Metrics::new(model, &mode, mission.scenario.propulsion.isp);
+        Ok(Self {
+            mode_override: mode_override.map(str::to_owned),
+            sim,
+            environment,
+            data,
+            control_data: Box::new(Data::new()),
+            joints0,
+            mode,
+            hold,
+            reach_from,
+            reaching: false,
+            metrics,
+            step: 0,
+            steps,
+            stop: None,
+            evaluation: None,
+            mission,
+        })
+    }
+
+    /// The mission flown.
+    pub fn mission(&self) -> &Mission {
+        &self.mission
+    }
+
+    /// Index of the current step (its time is `step × dt`).
+    pub fn step_index(&self) -> usize {
+        self.step
+    }
+
+    /// Number of steps of the scenario.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Current time (s).
+    pub fn t(&self) -> f64 {
+        self.sim.t()
+    }
+
+    /// Current configuration (LVLH relative to the target with an environment).
+    pub fn q(&self) -> &[f64] {
+        self.sim.q()
+    }
+
+    /// Current velocity.
+    pub fn v(&self) -> &[f64] {
+        self.sim.v()
+    }
+
+    /// Whether the run is over: the last step was evaluated, or the state became non-finite.
+    pub fn is_finished(&self) -> bool {
+        self.stop.is_some()
+    }
+
+    /// The mode in force (one of [`MODE_NAMES`]).
+    pub fn mode(&self) -> &str {
+        &self.mode
+    }
+
+    /// Forces `mode` from the next evaluated step on (`None` returns to the scenario's
+    /// schedule). A free-flying phase holds the base pose it starts from.
+    pub fn set_mode(&mut self, mode: Option<&str>) -> Result<(), String> {
+        if let Some(m) = mode {
+            check_mode(m)?;
+        }
+        self.mode_override = mode.map(str::to_owned);
+        if self.step == 0 && self.evaluation.is_none() {
+            // Nothing recorded yet: the run starts in the new mode.
+            let mission = &self.mission;
+            let start = mission.mode_name(0.0, mode);
+            self.metrics = Metrics::new(mission.model(), &start, mission.scenario.propulsion.isp);
+        }
+        Ok(())
+    }
+
+    /// Evaluates the controller at the current state, records the step in the metrics and
+    /// returns it; `hook` may change the built-in command.
+    pub fn evaluate(&mut self, hook: Option<&mut ControlHook<'_>>) -> Result<StepSample<'_>, String> {
+        if self.stop.is_some() {
+            return Err("the run is finished".into());
+        }
+        let mission = &self.mission;
+        let model = mission.model();
+        let dt = mission.scenario.simulation.dt;
+        let t = self.step as f64 * dt;
+        let (q, v) = (self.sim.q(), self.sim.v());
+        let now = mission.mode_name(t, self.mode_override.as_deref());
+        if now != self.mode {
+            self.mode = now;
+            self.hold = base_pose(q);
+        }
+        let arm = &mission.scenario.arm;
+        if !self.reaching && arm.task == "grasp" && t >= arm.reach_start {
+            self.reaching = true;
+            self.reach_from = mission.end_effector_position(&mut self.data, q)?;
+        }
+        let controller = mission.controller(t, &self.mode, self.hold, self.reach_from, &self.joints0)?;
+        let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
+        let zero = vec![0.0; model.n_joints()];
+        let data = &mut self.data;
+        let mut out = controller.compute(model, data, provider, t, q, v, &zero).map_err(|e| e.to_string())?;
+        if let Some(h) = hook {
+            h(t, q, v, &mut out.tau[..model.nv()]).map_err(|e| format!("control hook at t = {t} s: {e}"))?;
+        }
+        // The arm's reaction on the base, from the RNEA of the accelerations just commanded.
+        let accel = data.ddq.as_slice()[..model.nv()].to_vec();
+        let mut fext = ExternalForces::zero();
+        forward_kinematics(model, data, q).map_err(|e| e.to_string())?;
+        let root = match provider {
+            Some(p) => p.forces(model, data, t, v, &mut fext).map_err(|e| e.to_string())?,
+            None => RootMotion::INERTIAL,
+        };
+        rnea(model, data, q, v, &accel, &root, Some(&fext)).map_err(|e| e.to_string())?;
+        let mut reaction = Force::zero();
+        for (j, joint) in model.joints().iter().enumerate() {
+            if joint.parent == 0 {
+                reaction -= data.joint_placements[j + 1].act_force(&data.forces[j + 1]);
+            }
+        }
+        let arm_reaction_b = [
+            reaction.linear.x,
+            reaction.linear.y,
+            reaction.linear.z,
+            reaction.angular.x,
+            reaction.angular.y,
+            reaction.angular.z,
+        ];
+        let end_effector_t = mission.end_effector_position(data, q)?;
+        let grasp_point_t = mission.target().grasp_point(t).position_t;
+        let reference = controller.base_reference(t);
+        let last = self.step == self.steps;
+        self.metrics.add(t, dt, q, &out, &end_effector_t, &grasp_point_t, reference.as_ref(), &arm_reaction_b, last);
+        if last {
+            self.stop = Some(Stop::Duration);
+        }
+        let e = self.evaluation.insert(Evaluation { controller, out, end_effector_t, grasp_point_t, arm_reaction_b });
+        Ok(StepSample {
+            t,
+            q: self.sim.q(),
+            v: self.sim.v(),
+            control: &e.out,
+            mode: e.controller.mode.name(),
+            end_effector_t: e.end_effector_t,
+            grasp_point_t: e.grasp_point_t,
+            target_attitude: self.mission.target().attitude(t),
+            arm_reaction_b: e.arm_reaction_b,
+            model: self.mission.model(),
+            data: &self.data,
+        })
+    }
+
+    /// Integrates one step with the controller of the last [`evaluate`](Self::evaluate)
+    /// (evaluated at the RK4 stage times, `hook` after it). A non-finite state ends the run.
+    pub fn advance(&mut self, mut hook: Option<&mut ControlHook<'_>>) -> Result<(), String> {
+        let Some(e) = self.evaluation.take().filter(|_| self.stop.is_none()) else {
+            return Err("advance needs an evaluated step of an unfinished run".into());
+        };
+        let model = self.mission.model();
+        let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
+        let zero = vec![0.0; model.n_joints()];
+        let control_data = &mut self.control_data;
+        let t = self.sim.t();
+        let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
+            let out = e.controller.compute(model, control_data, provider, t, q, v, &zero)?;
+            tau.copy_from_slice(&out.tau[..tau.len()]);
+            match hook.as_mut() {
+                Some(h) => h(t, q, v, tau),
+                None => Ok(()),
+            }
+        };
+        self.sim.step(&mut law).map_err(|e| format!("step at t = {t} s failed: {e}"))?;
+        if let Some(env) = self.environment.as_mut() {
+            env.advance_target(self.sim.t());
+        }
+        self.step += 1;
+        if self.sim.q().iter().chain(self.sim.v()).any(|x| !x.is_finite()) {
+            self.stop = Some(Stop::NonFinite);
+        }
+        Ok(())
+    }
+
+    /// The summary and series so far (the final ones once finished).
+    pub fn summary(&self) -> (Summary, Series) {
+        self.metrics.clone().finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration))
+    }
+
+    /// The summary and series, consuming the run.
+    pub fn finish(self) -> (Summary, Series) {
+        self.metrics.finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration))
+    }
+}
