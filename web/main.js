@@ -1,47 +1,46 @@
-// The cfsr browser page: the default scenario simulated live by the WebAssembly build of
-// cfsr (crates/cfsr-wasm), drawn by render.js, plotted by plot.js. No physics here: every
-// number comes from the wasm module; this file only wires the UI.
+// The cfsr browser page: the default scenario (approach and capture of a tumbling target)
+// flown live by the WebAssembly build of cfsr (crates/cfsr-wasm `Mission`: the same
+// controller, modes and physics as `cfsr run`), drawn by render.js, plotted by plot.js. No
+// physics here: every number comes from the wasm module; this file only wires the UI.
 
-import init, { Environment, Orbit, Robot, Simulator } from './pkg/cfsr_wasm.js';
+import init, { Mission, Robot } from './pkg/cfsr_wasm.js';
 import { Plot } from './plot.js';
 import { Renderer } from './render.js';
 
-/** Integration step (s). */
-const DT = 0.01;
-/** Target orbit: circular, 500 km altitude (m). */
-const ALTITUDE = 500e3;
-/** Initial base position in the target's LVLH frame (m): 5 m behind the target on V-bar. */
-const HOLD_POINT = [0, -5, 0];
-/** Initial base attitude (x, y, z, w): −90° about x turns the arm side (+z) towards +y, the target. */
-const HOLD_ATTITUDE = [-Math.SQRT1_2, 0, 0, Math.SQRT1_2];
-/** Demo excitation: a cosine torque on one joint sized to swing it by about this much (rad)… */
-const EXCITATION_SWING = 0.2;
-/** …at this frequency (Hz). */
-const EXCITATION_HZ = 0.2;
 /** More steps than this per animation frame and the page drops the backlog (slower than real time). */
 const MAX_STEPS_PER_FRAME = 400;
 /** Plot sample period, in steps. */
 const PLOT_EVERY = 5;
+/**
+ * The scenario a loaded URDF robot flies: the default approach with its modes, the arm holding
+ * its initial (zero) joints — a grasp needs an arm sized for the default target.
+ */
+const URDF_SCENARIO = '[arm]\ntask = "hold"\n';
+/** Human names of the modes (the values are those of the wasm `Mission`). */
+const MODE_LABELS = {
+  controlled_floating: 'controlled-floating',
+  free_flying: 'free-flying',
+  free_floating: 'free-floating',
+};
 
 const $ = (id) => document.getElementById(id);
 
 const app = {
   robot: null,
-  sim: null,
+  defaultRobot: true,
+  mission: null,
   q0: null,
   boxes: null,
   jointKinds: [],
   linkRadius: 0.02,
   running: true,
   timeScale: 1,
-  mode: 'free-floating',
-  excitation: true,
+  mode: 'controlled_floating',
   pending: 0,
   steps: 0,
   frames: 0,
   slowerThanRealTime: false,
   renderer: null,
-  excited: null,
 };
 
 // ---- messages ------------------------------------------------------------------------------
@@ -58,56 +57,17 @@ function clearMessage() {
   $('message').textContent = '';
 }
 
-// ---- the control input ---------------------------------------------------------------------
+// ---- robot and mission ---------------------------------------------------------------------
 
-const EXCITATION_OMEGA = 2 * Math.PI * EXCITATION_HZ;
-
-/**
- * The demo excitation (until the operation modes land): A cos(ω t) on the one joint with the
- * largest effective inertia (the shoulder of the default servicer), every other joint limp and
- * the base wrench zero (free-floating). A = 0.2 rad · ω² · I_eff, I_eff = 1 / (H⁻¹)_kk at the
- * initial configuration (from `forward_dynamics` of a unit torque), capped at the effort limit.
- */
-function excitation(t) {
-  const tau = new Float64Array(app.robot.nv);
-  if (app.excited) tau[6 + app.excited.joint] = app.excited.amplitude * Math.cos(EXCITATION_OMEGA * t);
-  return tau;
-}
-
-/** The joint `excitation` drives for `robot` at `q0`, and its torque amplitude (N m or N). */
-function excitedJoint(robot, q0) {
-  const nv = robot.nv;
-  const rest = new Float64Array(nv);
-  let best = null;
-  for (let k = 0; k < robot.n_joints; k++) {
-    const unit = new Float64Array(nv);
-    unit[6 + k] = 1;
-    const inertia = 1 / robot.forward_dynamics(q0, rest, unit)[6 + k];
-    if (!best || inertia > best.inertia) best = { joint: k, inertia };
-  }
-  if (!best) return null;
-  const limit = robot.effort_limits[6 + best.joint];
-  const amplitude = EXCITATION_SWING * EXCITATION_OMEGA ** 2 * best.inertia;
-  return { joint: best.joint, amplitude: Number.isFinite(limit) && limit > 0 ? Math.min(amplitude, limit) : amplitude };
-}
-
-/** The control handed to `Simulator.step` for the selected mode (only free-floating exists yet). */
-function control() {
-  return app.excitation ? (t) => excitation(t) : undefined;
-}
-
-/** The generalized force the current control applies at time `t` (for the effort plot). */
-function appliedTau(t) {
-  return app.excitation ? excitation(t) : new Float64Array(app.robot.nv);
-}
-
-// ---- robot and scenario --------------------------------------------------------------------
-
-function initialConfiguration(robot) {
-  const q = robot.neutral();
-  q.set(HOLD_POINT, 0);
-  q.set(HOLD_ATTITUDE, 3);
-  return q;
+/** A fresh run of the scenario for the current robot, in the selected mode. */
+function startMission() {
+  const mission = app.defaultRobot ? new Mission() : Mission.with_robot(app.robot, URDF_SCENARIO);
+  mission.set_mode(app.mode);
+  app.mission?.free();
+  Object.assign(app, { mission, q0: mission.q0, pending: 0, steps: 0 });
+  $('summary').hidden = true;
+  clearPlots();
+  updateSliders();
 }
 
 /** Largest distance of any drawn point from the base origin at the neutral pose (m). */
@@ -123,35 +83,20 @@ function robotExtent(robot) {
   return extent;
 }
 
-function setRobot(robot) {
-  const orbit = Orbit.circular(ALTITUDE);
-  const environment = new Environment(orbit, 'nonlinear', true);
-  const sim = Simulator.in_orbit(robot, environment, DT);
-  environment.free();
-  orbit.free();
-  const q0 = initialConfiguration(robot);
-  sim.reset(q0);
-  app.sim?.free();
+function setRobot(robot, isDefault) {
   app.robot?.free();
-  Object.assign(app, { robot, sim, q0, boxes: robot.inertia_boxes(), jointKinds: robot.joint_kinds, pending: 0 });
-  app.excited = excitedJoint(robot, q0);
-  const extent = robotExtent(robot);
-  app.linkRadius = Math.max(0.005, 0.01 * extent);
-  app.renderer?.frameView([0, HOLD_POINT[1] / 2, 0], Math.max(6, 1.2 * (Math.abs(HOLD_POINT[1]) + extent)));
+  Object.assign(app, { robot, defaultRobot: isDefault, boxes: robot.inertia_boxes(), jointKinds: robot.joint_kinds });
+  app.linkRadius = Math.max(0.005, 0.01 * robotExtent(robot));
   $('robot-name').textContent = `${robot.name}: ${robot.n_joints} joints, nq = ${robot.nq}, nv = ${robot.nv}, ${robot.total_mass.toFixed(1)} kg`;
-  $('excited-joint').textContent = app.excited
-    ? `${robot.joint_names[app.excited.joint]} (amplitude ${app.excited.amplitude.toPrecision(3)} ${app.jointKinds[app.excited.joint] === 'prismatic' ? 'N' : 'N m'}, ${EXCITATION_HZ} Hz)`
-    : 'none (no joints)';
   buildJointSliders();
-  clearPlots();
+  startMission();
+  const q = app.q0;
+  app.renderer?.frameView([q[0] / 2, q[1] / 2, q[2] / 2], Math.max(8, 1.3 * Math.hypot(q[0], q[1], q[2])));
 }
 
 function reset() {
-  app.sim.reset(app.q0);
-  app.pending = 0;
-  clearPlots();
   clearMessage();
-  updateSliders();
+  startMission();
 }
 
 function loadUrdf(text, fileName) {
@@ -162,8 +107,13 @@ function loadUrdf(text, fileName) {
     showMessage(`Could not load ${fileName}: ${e.message}\nThe previous robot keeps running.`);
     return;
   }
-  setRobot(robot);
-  showMessage(`Loaded ${fileName}: robot "${robot.name}" on a free-flying base.`, 'info');
+  try {
+    setRobot(robot, false);
+  } catch (e) {
+    showMessage(`Could not fly ${fileName}: ${e.message}\nLoad the default servicer to go on.`);
+    return;
+  }
+  showMessage(`Loaded ${fileName}: robot "${robot.name}" on a free-flying base, flying the default approach with its arm held.`, 'info');
 }
 
 // ---- joint sliders -------------------------------------------------------------------------
@@ -192,25 +142,27 @@ function buildJointSliders() {
     slider.addEventListener('input', () => poseJoint(k, Number(slider.value)));
     box.append(label);
   });
-  updateSliders();
 }
 
 function updateSliders() {
-  const q = app.sim.q;
+  if (!app.mission) return;
+  const q = app.mission.q;
   for (const slider of $('joints').querySelectorAll('input')) {
     const x = jointPosition(q, Number(slider.dataset.joint));
-    slider.disabled = app.running;
+    slider.disabled = app.running || app.mission.finished;
     if (app.running || document.activeElement !== slider) slider.value = x;
     slider.nextElementSibling.textContent = x.toFixed(3);
   }
 }
 
-/** Sets joint k to x while paused; the robot is put at rest there (v = 0). */
+/** Sets joint k to x while paused, its rate to zero; the controller takes over on play. */
 function poseJoint(k, x) {
   if (app.running) return;
   try {
-    const q = app.robot.set_joint_position(app.sim.q, k, x);
-    app.sim.reset(q, undefined, app.sim.t);
+    const q = app.robot.set_joint_position(app.mission.q, k, x);
+    const v = app.mission.v;
+    v[6 + k] = 0;
+    app.mission.set_state(q, v);
   } catch (e) {
     showMessage(`Cannot pose ${app.robot.joint_names[k]}: ${e.message}`);
   }
@@ -223,48 +175,74 @@ const plots = {
   drift: new Plot($('plot-drift'), {
     title: 'Base drift, LVLH',
     unit: 'm',
+    span: 150,
     series: [{ name: 'Δx', color: '#e6403a' }, { name: 'Δy', color: '#4cc84c' }, { name: 'Δz', color: '#4d80f2' }],
   }),
   attitude: new Plot($('plot-attitude'), {
     title: 'Base attitude drift',
     unit: 'deg',
+    span: 150,
     series: [{ name: 'angle', color: '#e0a040' }],
+  }),
+  grasp: new Plot($('plot-grasp'), {
+    title: 'End effector to grasp point',
+    unit: 'm',
+    span: 150,
+    series: [{ name: '|error|', color: '#60d0c0' }],
   }),
   effort: new Plot($('plot-effort'), {
     title: 'Control effort',
-    unit: 'N m | N',
-    series: [{ name: '|τ joints|', color: '#e0a040' }, { name: '|f base|', color: '#4d80f2' }, { name: '|n base|', color: '#c070e0' }],
+    unit: 'N | N m',
+    span: 150,
+    series: [{ name: '|f base|', color: '#4d80f2' }, { name: '|n base|', color: '#c070e0' }, { name: '|τ joints|', color: '#e0a040' }],
   }),
 };
 
 function clearPlots() {
   Object.values(plots).forEach((p) => p.clear());
-  sample();
 }
 
-const norm3 = (a, i) => Math.hypot(a[i], a[i + 1], a[i + 2]);
+const norm3 = (a, i = 0) => Math.hypot(a[i], a[i + 1], a[i + 2]);
+const distance = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+/** Rotation angle between two unit quaternions [x, y, z, w] (deg). */
+const angleBetween = (a, b) => (2 * Math.acos(Math.min(1, Math.abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]))) * 180) / Math.PI;
 
+/** Plots the last evaluated command and the current state. */
 function sample() {
-  const { q, t } = app.sim;
+  const m = app.mission;
+  const tau = m.tau;
+  if (tau.length === 0) return;
+  const t = m.command_time;
+  const q = m.q;
   const q0 = app.q0;
   plots.drift.push(t, [q[0] - q0[0], q[1] - q0[1], q[2] - q0[2]]);
-  const d = Math.abs(q[3] * q0[3] + q[4] * q0[4] + q[5] * q0[5] + q[6] * q0[6]);
-  plots.attitude.push(t, [(2 * Math.acos(Math.min(1, d)) * 180) / Math.PI]);
-  const tau = appliedTau(t);
-  plots.effort.push(t, [Math.hypot(...tau.subarray(6)), norm3(tau, 0), norm3(tau, 3)]);
+  plots.attitude.push(t, [angleBetween(q.subarray(3, 7), q0.subarray(3, 7))]);
+  plots.grasp.push(t, [distance(m.end_effector, m.grasp_point)]);
+  plots.effort.push(t, [norm3(tau, 0), norm3(tau, 3), Math.hypot(...tau.subarray(6))]);
+}
+
+/** The scenario phase at time t (s). */
+function phase(m, t) {
+  if (m.finished) return 'complete';
+  const [a0, a1] = m.approach_window;
+  const [r0, r1] = m.reach_window;
+  if (!app.defaultRobot) return t < a1 ? 'approach (arm held)' : 'station keeping (arm held)';
+  if (t >= r1) return 'tracking the grasp point';
+  if (t >= r0) return 'reaching for the grasp point';
+  return t >= a0 && t < a1 ? 'approach' : 'waiting';
 }
 
 function readout() {
-  const { sim } = app;
-  const q = sim.q;
-  const com = sim.center_of_mass();
-  const h = sim.momentum();
+  const m = app.mission;
+  const q = m.q;
+  const ee = m.end_effector;
   const rows = [
-    ['t', `${sim.t.toFixed(2)} s`],
-    ['base position (LVLH)', `${q[0].toFixed(4)}, ${q[1].toFixed(4)}, ${q[2].toFixed(4)} m`],
-    ['system CoM (LVLH)', `${com[0].toFixed(4)}, ${com[1].toFixed(4)}, ${com[2].toFixed(4)} m`],
-    ['linear momentum', `${norm3(h, 0).toExponential(3)} kg m/s`],
-    ['kinetic energy', `${sim.kinetic_energy().toExponential(4)} J`],
+    ['t', `${m.t.toFixed(2)} s of ${m.duration.toFixed(0)} s`],
+    ['phase', phase(m, m.t)],
+    ['mode', MODE_LABELS[m.mode] ?? m.mode],
+    ['base position (LVLH)', `${q[0].toFixed(3)}, ${q[1].toFixed(3)}, ${q[2].toFixed(3)} m`],
+    ['end effector → grasp', ee.length ? `${distance(ee, m.grasp_point).toExponential(2)} m` : '—'],
+    ['actuators', m.saturated ? 'saturated' : 'within limits'],
     ['steps', `${app.steps}`],
   ];
   $('readout').replaceChildren(
@@ -283,34 +261,59 @@ function setRunning(running) {
   updateSliders();
 }
 
+function finish() {
+  setRunning(false);
+  $('summary').textContent = app.mission.summary_table();
+  $('summary').hidden = false;
+  showMessage(`Scenario complete at t = ${app.mission.t.toFixed(1)} s (summary below). Reset to fly it again.`, 'info');
+}
+
 function advance(wallSeconds) {
+  const m = app.mission;
+  const dt = m.dt;
   app.pending += Math.min(0.1, wallSeconds) * app.timeScale;
-  let n = Math.floor(app.pending / DT + 1e-9);
+  let n = Math.floor(app.pending / dt + 1e-9);
   app.slowerThanRealTime = n > MAX_STEPS_PER_FRAME;
   n = Math.min(n, MAX_STEPS_PER_FRAME);
-  app.pending = app.slowerThanRealTime ? 0 : app.pending - n * DT;
-  const u = control();
+  app.pending = app.slowerThanRealTime ? 0 : app.pending - n * dt;
   try {
-    for (let k = 0; k < n; k++) {
-      app.sim.step(u);
-      app.steps += 1;
-      if (app.steps % PLOT_EVERY === 0) sample();
+    while (n > 0 && !m.finished) {
+      const chunk = Math.min(n, PLOT_EVERY - (app.steps % PLOT_EVERY));
+      const done = m.step(chunk);
+      app.steps += done;
+      n -= chunk;
+      if (app.steps % PLOT_EVERY === 0 || m.finished) sample();
     }
   } catch (e) {
     setRunning(false);
     showMessage(`Simulation stopped: ${e.message}\nReset to start again.`);
+    return;
   }
+  if (m.finished) finish();
+}
+
+/** Row-major rotation matrix of a unit quaternion [x, y, z, w] (drawing only). */
+function rotationOf([x, y, z, w]) {
+  return [
+    1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+    2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+    2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
+  ];
 }
 
 function draw() {
+  const m = app.mission;
   if (app.renderer) {
-    const q = app.sim.q;
+    const q = m.q;
+    const attitude = m.target_attitude;
     app.renderer.render({
       placements: app.robot.body_placements(q),
       boxes: app.boxes,
       segments: app.robot.link_segments(q),
       linkRadius: app.linkRadius,
-      targetHalfSize: 0.6,
+      targetHalfSize: m.target_size.map((s) => s / 2),
+      targetRotation: attitude.length ? rotationOf(attitude) : rotationOf([0, 0, 0, 1]),
+      graspPoint: m.grasp_point.length ? m.grasp_point : null,
       axesLength: 2,
     });
   }
@@ -318,7 +321,8 @@ function draw() {
   readout();
   if (app.running) updateSliders();
   const speed = app.slowerThanRealTime ? ' (slower than real time)' : '';
-  $('status').textContent = `${app.running ? 'running' : 'paused'} · t = ${app.sim.t.toFixed(2)} s · ${app.timeScale.toFixed(2)}×${speed} · ${app.mode}${app.excitation ? ' + demo excitation' : ''}`;
+  const state = m.finished ? 'complete' : app.running ? 'running' : 'paused';
+  $('status').textContent = `${state} · t = ${m.t.toFixed(2)} s · ${app.timeScale.toFixed(2)}×${speed} · ${MODE_LABELS[m.mode] ?? m.mode}`;
   app.frames += 1;
 }
 
@@ -333,7 +337,14 @@ function frame(now) {
 // ---- wiring --------------------------------------------------------------------------------
 
 function wire() {
-  $('play').addEventListener('click', () => setRunning(!app.running));
+  $('play').addEventListener('click', () => {
+    if (app.mission.finished) {
+      reset();
+      setRunning(true);
+    } else {
+      setRunning(!app.running);
+    }
+  });
   $('reset').addEventListener('click', reset);
   $('time-scale').addEventListener('input', (e) => {
     app.timeScale = 10 ** Number(e.target.value);
@@ -341,9 +352,11 @@ function wire() {
   });
   $('mode').addEventListener('change', (e) => {
     app.mode = e.target.value;
-  });
-  $('excitation').addEventListener('change', (e) => {
-    app.excitation = e.target.checked;
+    try {
+      app.mission.set_mode(app.mode);
+    } catch (err) {
+      showMessage(`Cannot switch mode: ${err.message}`);
+    }
   });
   $('urdf-file').addEventListener('change', async (e) => {
     const file = e.target.files[0];
@@ -351,7 +364,7 @@ function wire() {
     e.target.value = '';
   });
   $('default-robot').addEventListener('click', () => {
-    setRobot(Robot.default());
+    setRobot(Robot.default(), true);
     clearMessage();
   });
   const drop = $('drop');
@@ -370,21 +383,32 @@ function wire() {
 
 /** Read-only state for scripts and the browser test (`window.cfsrPage.snapshot()`). */
 window.cfsrPage = {
-  snapshot: () => ({
-    ready: app.sim !== null,
-    t: app.sim?.t ?? 0,
-    q: app.sim ? Array.from(app.sim.q) : [],
-    v: app.sim ? Array.from(app.sim.v) : [],
-    running: app.running,
-    mode: app.mode,
-    excitation: app.excitation,
-    robot: app.robot?.name ?? null,
-    nq: app.robot?.nq ?? 0,
-    steps: app.steps,
-    frames: app.frames,
-    renderer: app.renderer !== null,
-    message: $('message').hidden ? null : { kind: $('message').className, text: $('message').textContent },
-  }),
+  snapshot: () => {
+    const m = app.mission;
+    return {
+      ready: m !== null,
+      t: m?.t ?? 0,
+      q: m ? Array.from(m.q) : [],
+      v: m ? Array.from(m.v) : [],
+      tau: m ? Array.from(m.tau) : [],
+      q0: m ? Array.from(app.q0) : [],
+      com: m ? Array.from(app.robot.center_of_mass(m.q)) : [],
+      dt: m?.dt ?? 0,
+      running: app.running,
+      finished: m?.finished ?? false,
+      mode: m?.mode ?? null,
+      robot: app.robot?.name ?? null,
+      nq: app.robot?.nq ?? 0,
+      steps: app.steps,
+      frames: app.frames,
+      renderer: app.renderer !== null,
+      message: $('message').hidden ? null : { kind: $('message').className, text: $('message').textContent },
+    };
+  },
+  /** The built-in scenario the default robot flies, as TOML text. */
+  scenario: () => Mission.default_scenario(),
+  /** System centre of mass (m, LVLH) of the current robot at configuration `q`. */
+  centerOfMass: (q) => app.robot.center_of_mass(Float64Array.from(q)),
 };
 
 async function main() {
@@ -400,7 +424,8 @@ async function main() {
     showMessage(`3-D view unavailable: ${e.message}`);
   }
   wire();
-  setRobot(Robot.default());
+  app.mode = $('mode').value;
+  setRobot(Robot.default(), true);
   requestAnimationFrame(frame);
 }
 

@@ -266,7 +266,8 @@ export class Renderer {
   /**
    * Draws one frame. `scene`: `placements` (n_bodies × 16 row-major, body → reference),
    * `boxes` (n_bodies × 15: centre, row-major rotation box → body, half extents),
-   * `segments` (k × 6), `linkRadius` (m), `targetHalfSize` (m), `axesLength` (m).
+   * `segments` (k × 6), `linkRadius` (m), `targetHalfSize` (3, m), `targetRotation` (9,
+   * row-major, target → LVLH), `graspPoint` (3, m, or null), `axesLength` (m).
    */
   render(scene) {
     const gl = this.gl;
@@ -304,9 +305,16 @@ export class Renderer {
       this.#capsule([0, 0, 0], tip, 0.025 * L, axisColors[k]);
     }
 
-    // The target: a marker box at the LVLH origin (drawing only; it is no body of the model).
+    // The target: its box at the LVLH origin in its current attitude (drawing only; it is no
+    // body of the model), and the grasp point on it.
     const h = scene.targetHalfSize;
-    this.#draw(this.meshes.box, frame([h, 0, 0], [0, h, 0], [0, 0, h], [0, 0, 0]), [0.5, 0.52, 0.58]);
+    const R = scene.targetRotation;
+    const column = (k) => [R[k] * h[k], R[3 + k] * h[k], R[6 + k] * h[k]];
+    this.#draw(this.meshes.box, frame(column(0), column(1), column(2), [0, 0, 0]), [0.5, 0.52, 0.58]);
+    if (scene.graspPoint) {
+      const g = Array.from(scene.graspPoint);
+      this.#draw(this.meshes.sphere, frame([0.06, 0, 0], [0, 0.06, 0], [0, 0, 0.06], g), [0.35, 0.95, 0.8]);
+    }
 
     const n = scene.placements.length / 16;
     for (let b = 0; b < n; b++) {

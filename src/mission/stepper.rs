@@ -166,6 +166,16 @@ impl MissionRun {
         Ok(())
     }
 
+    /// Replaces the state (`q`, `v`) at the current time between two steps (e.g. a joint posed
+    /// by hand); the controller acts on it from the next step.
+    pub fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), String> {
+        if self.stop.is_some() || self.evaluation.is_some() {
+            return Err("set_state works between steps of an unfinished run".into());
+        }
+        let t = self.sim.t();
+        self.sim.reset(q, v, t).map_err(|e| e.to_string())
+    }
+
     /// Evaluates the controller at the current state, records the step in the metrics and
     /// returns it; `hook` may change the built-in command.
     pub fn evaluate(&mut self, hook: Option<&mut ControlHook<'_>>) -> Result<StepSample<'_>, String> {

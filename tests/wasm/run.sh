@@ -2,7 +2,8 @@
 # Tests of the WebAssembly front-end (called by scripts/test.sh):
 #  1. Node: the wasm build gives the native numbers (mass matrix, forward dynamics, Jacobians,
 #     100-step simulations) to 1e-12 — against the native `cfsr eval` CLI and the native
-#     facade simulator (example native_simulation); plus the error paths.
+#     facade simulator (example native_simulation) — and flies missions in every mode as
+#     native `cfsr run` (tests/wasm/test_mission.mjs); plus the error paths.
 #  2. Browser: the page of web/ in Debian's headless chromium over the DevTools protocol.
 # Needs node and chromium on PATH. CFSR_BIN: a native `cfsr` binary (built here if unset);
 # PYTHON: an interpreter with pytest (default .venv/bin/python, else python3).
@@ -20,13 +21,13 @@ wasm-bindgen --target nodejs --out-dir "$pkg" "$target_dir/wasm32-unknown-unknow
 cargo build --locked -p cfsr-wasm --example native_simulation
 cfsr_bin="${CFSR_BIN:-}"
 if [ -z "$cfsr_bin" ]; then
-  cargo build --locked --bin cfsr --no-default-features
-  cfsr_bin="$target_dir/debug/cfsr"
+  cargo build --release --locked --bin cfsr --no-default-features
+  cfsr_bin="$target_dir/release/cfsr"
 fi
 
 echo "-- node $(node --version): wasm vs native"
 CFSR_WASM_PKG="$pkg" CFSR_BIN="$cfsr_bin" CFSR_NATIVE_SIM="$target_dir/debug/examples/native_simulation" \
-  node --test tests/wasm/test_node.mjs
+  node --test tests/wasm/test_node.mjs tests/wasm/test_mission.mjs
 
 echo "-- $(chromium --version 2>/dev/null || echo chromium), headless, DevTools protocol: the page"
 "$python" -m pytest -q tests/wasm/test_browser.py

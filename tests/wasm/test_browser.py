@@ -7,6 +7,7 @@ Every test opens a fresh page; the canvas at the end of each test is saved as <t
 $CFSR_BROWSER_ARTIFACTS (default: a new temporary directory)."""
 
 import json
+import math
 import os
 import shutil
 import socket
@@ -14,6 +15,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -24,6 +26,9 @@ from cdp import Browser, Page, decode_png  # noqa: E402
 ROOT = Path(__file__).resolve().parents[2]
 WEB = ROOT / "web"
 UR5 = ROOT / "tests" / "fixtures" / "urdf" / "ur5_robot.urdf"
+# cfsr_core::orbit::constants (WGS-84 / EGM-96 values, m³/s² and m).
+EARTH_MU = 3.986004418e14
+EARTH_RADIUS = 6378137.0
 # render.js BACKGROUND, in 8-bit sRGB.
 BACKGROUND = tuple(round(c * 255) for c in (0.035, 0.045, 0.085))
 
@@ -129,15 +134,25 @@ def differs(a, b, threshold=12):
 # ---- the tests -----------------------------------------------------------------------------
 
 
+def scenario(page):
+    """The built-in scenario the page flies (TOML from the wasm module)."""
+    return tomllib.loads(page.evaluate("window.cfsrPage.scenario()"))
+
+
+def select_mode(page, mode):
+    page.evaluate(f"""(() => {{ const s = document.getElementById('mode'); s.value = {json.dumps(mode)};
+        s.dispatchEvent(new Event('change')); }})()""")
+
+
 def test_page_loads_the_default_scenario(page):
     s = snapshot(page)
     assert s["robot"] == "cfsr_default_servicer"
     assert s["nq"] == 14
     assert s["renderer"], "the WebGL2 renderer did not start (see the page message)"
     assert s["message"] is None, s["message"]
-    assert s["mode"] == "free-floating"
-    # The initial state is the hold point 5 m behind the target on V-bar.
-    assert s["q"][:3] == pytest.approx([0, -5, 0], abs=1e-3)
+    assert s["mode"] == "controlled_floating"
+    # The initial state is the start of the scenario's approach, 9 m behind the target.
+    assert s["q0"][:3] == pytest.approx(scenario(page)["base"]["start_position"], abs=1e-12)
     title = page.evaluate("document.title")
     assert "cfsr" in title
 
@@ -146,8 +161,8 @@ def test_simulation_advances(page):
     first = snapshot(page)
     run_until(page, first["t"] + 1.0)
     later = snapshot(page)
-    assert later["steps"] >= first["steps"] + 100, (first["steps"], later["steps"])
-    assert later["t"] == pytest.approx(later["steps"] * 0.01, abs=1e-9)
+    assert later["steps"] >= first["steps"] + 50, (first["steps"], later["steps"])
+    assert later["t"] == pytest.approx(later["steps"] * later["dt"], abs=1e-9)
     assert later["q"] != first["q"], "the state did not change"
     # Pause stops the clock; play resumes it.
     pause(page)
@@ -158,37 +173,80 @@ def test_simulation_advances(page):
     run_until(page, stopped + 0.3)
 
 
-# ---------------------------------------------------------------------------------------------
-# MODE SWITCH — PLACEHOLDER until the operation modes land (free-flying / controlled-floating).
-# For now only free-floating exists: this compares free-floating WITH the demo excitation
-# against free-floating WITHOUT it (the page's "demo excitation" checkbox), i.e. a switch of
-# the input changes the motion. Replace it with a switch free-floating -> free-flying that
-# holds the base (base drift ~0) once the mode selector's other options are enabled.
-# ---------------------------------------------------------------------------------------------
-def test_mode_switch_changes_the_motion(page):
-    def joint_and_base_motion(excited):
-        checked = page.evaluate("document.getElementById('excitation').checked")
-        if checked != excited:
-            click(page, "excitation")
-        click(page, "reset")
-        run_until(page, 1.5)
-        pause(page)
-        s = snapshot(page)
-        click(page, "play")
-        q0 = [0, -5, 0]
-        joints = max(abs(x) for x in s["q"][7:])
-        base = max(abs(a - b) for a, b in zip(s["q"][:3], q0))
-        return s["excitation"], joints, base
+def fly(page, mode, until):
+    """Selects ``mode`` in the page's selector, restarts the scenario, flies it past ``until``
+    (s) at 20x and returns the paused page's snapshot."""
+    pause(page)
+    select_mode(page, mode)
+    click(page, "reset")
+    page.evaluate("(() => { const s = document.getElementById('time-scale'); s.value = s.max; s.dispatchEvent(new Event('input')); })()")
+    assert snapshot(page)["t"] == 0
+    click(page, "play")
+    run_until(page, until, timeout=60)
+    pause(page)
+    s = snapshot(page)
+    assert s["mode"] == mode
+    return s
 
-    flag_on, joints_on, base_on = joint_and_base_motion(True)
-    flag_off, joints_off, base_off = joint_and_base_motion(False)
-    assert flag_on and not flag_off
-    # Excited: the joints swing by ~1e-2 rad in 1.5 s and the base recoils (free-floating).
-    assert joints_on > 1e-3, joints_on
-    assert base_on > 1e-5, base_on
-    # Unexcited: only the orbital environment acts on the resting robot (~1e-7 level).
-    assert joints_off < joints_on / 100, (joints_off, joints_on)
-    assert base_off < base_on / 100, (base_off, base_on)
+
+def test_mode_switch_changes_the_motion(page):
+    """The three operation modes fly the first 20 s of the scenario differently, each as its
+    closed form says: controlled-floating follows the minimum-jerk approach, free-flying holds
+    the base, free-floating (thrusters off) lets the system's centre of mass coast on the
+    Clohessy-Wiltshire solution from rest."""
+    base = scenario(page)["base"]
+    p0, p1 = base["start_position"], base["end_position"]
+    t0, t1 = base["start_time"], base["end_time"]
+
+    controlled = fly(page, "controlled_floating", 20.0)
+    tau = (controlled["t"] - t0) / (t1 - t0)
+    s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+    reference = [a + (b - a) * s for a, b in zip(p0, p1)]
+    moved = math.dist(controlled["q"][:3], p0)
+    assert moved > 0.25, f"the base approached by only {moved} m"
+    assert math.dist(controlled["q"][:3], reference) < 1e-6, (controlled["q"][:3], reference)
+
+    flying = fly(page, "free_flying", 20.0)
+    assert math.dist(flying["q"][:3], p0) < 1e-4
+    assert max(abs(a - b) for a, b in zip(flying["q"][3:7], flying["q0"][3:7])) < 1e-5
+
+    floating = fly(page, "free_floating", 20.0)
+    n = math.sqrt(EARTH_MU / (EARTH_RADIUS + scenario(page)["orbit"]["altitude"]) ** 3)
+    x0, y0, z0 = floating_com0(page)
+    t = floating["t"]
+    cw = [
+        x0 * (4 - 3 * math.cos(n * t)),
+        y0 + 6 * x0 * (math.sin(n * t) - n * t),
+        z0 * math.cos(n * t),
+    ]
+    coast = math.dist(floating["com"], [x0, y0, z0])
+    assert coast > 1e-4, coast
+    assert math.dist(floating["com"], cw) < 1e-4 * coast, (floating["com"], cw)
+    print(f"controlled-floating: moved {moved:.4f} m, {math.dist(controlled['q'][:3], reference):.2e} m from the "
+          f"minimum-jerk reference; free-flying: {math.dist(flying['q'][:3], p0):.2e} m; free-floating: CoM "
+          f"coasted {coast:.3e} m, {math.dist(floating['com'], cw):.2e} m from Clohessy-Wiltshire")
+    # And the modes differ: only controlled-floating flew the approach.
+    assert math.dist(floating["q"][:3], p0) < moved / 100
+
+
+def test_mode_switches_live_while_running(page):
+    """Selecting free-floating during the approach switches the running controller at the
+    next step: the base wrench drops to zero and the base coasts on."""
+    run_until(page, 2.0)
+    before = snapshot(page)
+    assert before["mode"] == "controlled_floating" and before["running"]
+    assert max(abs(f) for f in before["tau"][:6]) > 0, "the approach needs thrust"
+    select_mode(page, "free_floating")
+    run_until(page, before["t"] + 1.0)
+    after = snapshot(page)
+    assert after["mode"] == "free_floating" and after["running"]
+    assert all(f == 0 for f in after["tau"][:6]), after["tau"][:6]
+    assert after["v"][:3] != [0, 0, 0], "the base coasts with the velocity it had"
+
+
+def floating_com0(page):
+    """The system centre of mass at the start of the scenario (m, LVLH)."""
+    return page.evaluate("Array.from(window.cfsrPage.centerOfMass(window.cfsrPage.snapshot().q0))")
 
 
 def test_screenshot_shows_the_robot(page):
@@ -207,7 +265,7 @@ def test_screenshot_shows_the_robot(page):
     page.evaluate(f"(() => {{ const s = {slider}; s.value = 1.2; s.dispatchEvent(new Event('input')); }})()")
     s = snapshot(page)
     assert s["q"][8] == pytest.approx(1.2, abs=5e-3)  # the slider step is 1/1000 of the range
-    assert all(x == 0 for x in s["v"]), "posing puts the robot at rest"
+    assert s["v"][7] == 0, "posing a joint stops it"
     _, _, _, after = canvas_pixels(page)
     changed = sum(differs(before[i : i + 3], after[i : i + 3]) for i in range(0, len(before), ch))
     assert changed > 0.002 * w * h, f"posing the arm changed only {changed} pixels"

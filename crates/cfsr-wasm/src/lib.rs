@@ -7,7 +7,8 @@
 //! `Error`s carrying the core's one-line message.
 //!
 //! The calls and their names mirror the Python package (`crates/cfsr-py`): [`Robot`],
-//! [`Orbit`], [`Environment`], [`Simulator`] and its [`Recording`]. Layout everywhere is the
+//! [`Orbit`], [`Environment`], [`Simulator`] and its [`Recording`]; [`Mission`] flies a
+//! scenario live in any operation mode (the facade's `cfsr::mission::MissionRun`). Layout everywhere is the
 //! public one of the README (PHYSICS.md §4.0): `q = [p (m), quaternion x y z w (base →
 //! reference), joints]`, `v = [base linear (m/s), angular (rad/s) velocity in base axes, joint
 //! rates]`, `tau = [base force (N), moment about the base origin (N m) in base axes, joint
@@ -15,11 +16,13 @@
 //! argument); matrices as flat `Float64Array`s in row-major order.
 
 mod drawing;
+mod mission;
 mod orbit;
 mod robot;
 mod sim;
 
 pub use drawing::{inertia_box, InertiaBox};
+pub use mission::Mission;
 pub use orbit::{Environment, Orbit};
 pub use robot::Robot;
 pub use sim::{Recording, Simulator};
