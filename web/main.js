@@ -29,6 +29,8 @@ const app = {
   robot: null,
   defaultRobot: true,
   mission: null,
+  /** Scenario TOML from the page's editor (undefined: the built-in scenario). */
+  scenarioToml: undefined,
   q0: null,
   boxes: null,
   jointKinds: [],
@@ -59,9 +61,10 @@ function clearMessage() {
 
 // ---- robot and mission ---------------------------------------------------------------------
 
-/** A fresh run of the scenario for the current robot, in the selected mode. */
+/** A fresh run of the scenario (the edited one if any) for the current robot, in the selected mode. */
 function startMission() {
-  const mission = app.defaultRobot ? new Mission() : Mission.with_robot(app.robot, URDF_SCENARIO);
+  const text = app.scenarioToml ?? (app.defaultRobot ? undefined : URDF_SCENARIO);
+  const mission = app.defaultRobot ? new Mission(text) : Mission.with_robot(app.robot, text);
   mission.set_mode(app.mode);
   app.mission?.free();
   Object.assign(app, { mission, q0: mission.q0, pending: 0, steps: 0 });
@@ -97,6 +100,21 @@ function setRobot(robot, isDefault) {
 function reset() {
   clearMessage();
   startMission();
+}
+
+/** Flies the scenario in the editor: errors (a bad key or value) leave the current run going. */
+function flyEditedScenario() {
+  const previous = app.scenarioToml;
+  app.scenarioToml = $('scenario-text').value;
+  try {
+    startMission();
+  } catch (e) {
+    app.scenarioToml = previous;
+    showMessage(`Could not fly the edited scenario: ${e.message}\nThe previous run keeps going.`);
+    return;
+  }
+  showMessage(`Flying the edited scenario "${app.mission.name}".`, 'info');
+  setRunning(true);
 }
 
 function loadUrdf(text, fileName) {
@@ -346,6 +364,12 @@ function wire() {
     }
   });
   $('reset').addEventListener('click', reset);
+  $('scenario-fly').addEventListener('click', flyEditedScenario);
+  $('scenario-default').addEventListener('click', () => {
+    $('scenario-text').value = Mission.default_scenario();
+    app.scenarioToml = undefined;
+    reset();
+  });
   $('time-scale').addEventListener('input', (e) => {
     app.timeScale = 10 ** Number(e.target.value);
     $('time-scale-value').textContent = `${app.timeScale.toFixed(2)}×`;
@@ -425,6 +449,7 @@ async function main() {
   }
   wire();
   app.mode = $('mode').value;
+  $('scenario-text').value = Mission.default_scenario();
   setRobot(Robot.default(), true);
   requestAnimationFrame(frame);
 }

@@ -244,6 +244,24 @@ def test_mode_switches_live_while_running(page):
     assert after["v"][:3] != [0, 0, 0], "the base coasts with the velocity it had"
 
 
+def test_edited_scenario_runs_to_its_summary_and_a_bad_one_shows_the_key(page):
+    def fly_text(text):
+        page.evaluate(f"document.getElementById('scenario-text').value = {json.dumps(text)}")
+        click(page, "scenario-fly")
+
+    fly_text("[simulation]\nduration = -3.0\n")
+    message = page.wait_for("window.cfsrPage.snapshot().message", what="an error message")
+    assert message["kind"] == "error" and "simulation.duration" in message["text"], message
+    assert snapshot(page)["running"], "the previous run keeps going"
+    fly_text('name = "short"\n[simulation]\nduration = 2.0\n')
+    page.wait_for("window.cfsrPage.snapshot().finished", timeout=30, what="the 2 s scenario to finish")
+    s = snapshot(page)
+    assert s["t"] == pytest.approx(2.0, abs=1e-9) and not s["running"]
+    summary = page.evaluate("document.getElementById('summary').textContent")
+    assert "short" in summary and "final end-effector error" in summary, summary
+    assert "complete" in s["message"]["text"]
+
+
 def floating_com0(page):
     """The system centre of mass at the start of the scenario (m, LVLH)."""
     return page.evaluate("Array.from(window.cfsrPage.centerOfMass(window.cfsrPage.snapshot().q0))")

@@ -7,7 +7,9 @@ use nalgebra::{Matrix3, Vector3};
 pub fn differential_gravity(mu: f64, r_t: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
     let rt2 = r_t.norm_squared();
     let q = r.dot(&(r + r_t * 2.0)) / rt2;
-    let s = libm::pow(1.0 + q, 1.5);
+    // (1 + q)^{3/2} as w·√w: a square root instead of `pow` (the costliest call of a step).
+    let w = 1.0 + q;
+    let s = w * libm::sqrt(w);
     let f = q * (3.0 + 3.0 * q + q * q) / ((1.0 + s) * s);
     (-r + (r_t + r) * f) * (mu / (rt2 * libm::sqrt(rt2)))
 }
