@@ -9,6 +9,7 @@
 
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import test from 'node:test';
@@ -21,7 +22,7 @@ const env = (name) => {
 };
 const require = createRequire(import.meta.url);
 const cfsr = require(path.resolve(env('CFSR_WASM_PKG'), 'cfsr_wasm.js'));
-const { Robot, Orbit, Environment, Simulator } = cfsr;
+const { Robot, Orbit, Environment, Simulator, DynamicsWorkspace } = cfsr;
 const FIXTURES = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/urdf');
 const TOLERANCE = 1e-12;
 
@@ -120,6 +121,48 @@ for (const { name, urdf } of ROBOTS) {
       // round-off of the two algorithms (conditioning of H), hence the looser bound.
       assertClose('(RNEA of native ABA) vs tau, 1e-9', robot.inverse_dynamics(q, v, n.acceleration), tau, 1e-9);
     });
+    compareWorkspace(robot, states, native);
+  });
+}
+
+/**
+ * The DynamicsWorkspace path (inputs written into its views, outputs read from them) on the
+ * states of the `cfsr eval` comparison: forward dynamics, mass matrix and inverse dynamics
+ * equal native; external forces checked against an identity (a force on the base in `f_ext`
+ * is the same as the base wrench in `tau`: both are [force; moment about the base origin] in
+ * base axes).
+ */
+function compareWorkspace(robot, states, native) {
+  const ws = new DynamicsWorkspace(robot);
+  const { q, v, tau, ddq, f_ext, mass_matrix } = ws;
+  assert.deepEqual([q.length, v.length, tau.length, ddq.length], [robot.nq, robot.nv, robot.nv, robot.nv]);
+  assert.deepEqual([f_ext.length, mass_matrix.length], [6 * robot.n_bodies, robot.nv * robot.nv]);
+  assert.deepEqual(Array.from(q), Array.from(robot.neutral()), 'a new workspace starts at the neutral q');
+  states.forEach((s, k) => {
+    const n = native.results[k];
+    q.set(s.q);
+    v.set(s.v);
+    tau.set(s.tau);
+    ws.forward_dynamics(robot);
+    assertClose('workspace: forward dynamics', ddq, n.acceleration);
+    assert.deepEqual(ddq, robot.forward_dynamics(s.q, s.v, s.tau), 'workspace ABA is bit-identical to Robot.forward_dynamics');
+    ws.compute_mass_matrix(robot);
+    assertClose('workspace: mass matrix', mass_matrix, n.mass_matrix);
+    // tau ← RNEA(q, v, ddq = native ABA) gives the input tau back (RNEA vs ABA round-off).
+    ddq.set(n.acceleration);
+    ws.inverse_dynamics(robot);
+    assertClose('workspace: RNEA(native ABA) vs tau, 1e-9', tau, s.tau, 1e-9);
+    ddq.fill(0);
+    ws.inverse_dynamics(robot);
+    assertClose('workspace: inverse dynamics at ddq = 0', tau, n.bias);
+    // The base wrench moved from tau into f_ext (base row): the same motion.
+    tau.set(s.tau);
+    f_ext.fill(0);
+    f_ext.set(s.tau.slice(0, 6), 0);
+    tau.fill(0, 0, 6);
+    ws.forward_dynamics(robot, true);
+    assertClose('workspace: base wrench as f_ext', ddq, n.acceleration);
+    assert.deepEqual(ddq, robot.forward_dynamics(s.q, s.v, tau, f_ext), 'workspace f_ext path is bit-identical to Robot.forward_dynamics with f_ext');
   });
 }
 
@@ -237,6 +280,77 @@ test('bad inputs throw Errors with the core message', () => {
   Q[robot.nq + 3] = 5;
   assert.throws(() => robot.forward_dynamics_batch(Q, V, V), /^Error: forward_dynamics_batch: row 1: .*quaternion/);
   assert.throws(() => new Environment(Orbit.circular(5e5), 'quadratic'), /unknown relative_gravity "quadratic"/);
+});
+
+test('DynamicsWorkspace: bad inputs throw Errors with the core message and leave the outputs', () => {
+  const robot = Robot.default();
+  const ws = new DynamicsWorkspace(robot);
+  const { q, v, tau, ddq, f_ext } = ws;
+  tau[7] = 3;
+  ws.forward_dynamics(robot);
+  const good = Float64Array.from(ddq);
+  assert.ok(good[7] !== 0, 'the torque moved the joint');
+  q[8] = NaN;
+  assert.throws(() => ws.forward_dynamics(robot), { name: 'Error', message: '`q[8]` is not finite' });
+  assert.throws(() => ws.compute_mass_matrix(robot), { message: '`q[8]` is not finite' });
+  q.set(robot.neutral());
+  q[6] = 2;
+  assert.throws(() => ws.forward_dynamics(robot), /quaternion/i);
+  q.set(robot.neutral());
+  v[3] = Infinity;
+  assert.throws(() => ws.forward_dynamics(robot), { message: '`v[3]` is not finite' });
+  v[3] = 0;
+  tau[0] = NaN;
+  assert.throws(() => ws.forward_dynamics(robot), { message: '`tau[0]` is not finite' });
+  tau[0] = 0;
+  f_ext[11] = NaN;
+  assert.throws(() => ws.forward_dynamics(robot, true), { message: '`f_ext[11]` is not finite' });
+  assert.deepEqual(ddq, good, 'failed calls leave ddq as it was');
+  ws.forward_dynamics(robot);
+  assert.deepEqual(ddq, good, 'without use_f_ext the forces are ignored');
+  const tauBefore = Float64Array.from(tau);
+  ddq[2] = NaN;
+  assert.throws(() => ws.inverse_dynamics(robot), { message: '`a[2]` is not finite' });
+  assert.deepEqual(tau, tauBefore, 'a failed inverse dynamics leaves tau as it was');
+  // The views have fixed lengths: JavaScript itself refuses a longer write.
+  assert.throws(() => q.set(new Float64Array(robot.nq + 1)), RangeError);
+  const ur5 = Robot.from_urdf_string(readFileSync(ROBOTS[1].urdf, 'utf8'));
+  assert.throws(() => ws.forward_dynamics(ur5), {
+    message: `workspace built for nq = 14, nv = 13, 8 bodies; robot \`${ur5.name}\` has nq = ${ur5.nq}, nv = ${ur5.nv}, ${ur5.n_bodies} bodies`,
+  });
+});
+
+test('DynamicsWorkspace views after a wasm memory growth: detached, detected, refreshed', () => {
+  const robot = Robot.default();
+  const ws = new DynamicsWorkspace(robot);
+  let { q, v, tau, ddq } = ws;
+  const state = { q: robot.random_configuration(3), v: Float64Array.from({ length: robot.nv }, (_, i) => Math.sin(i)), tau: Float64Array.from({ length: robot.nv }, (_, i) => 5 * Math.cos(i)) };
+  const want = robot.forward_dynamics(state.q, state.v, state.tau);
+  const untouched = new DynamicsWorkspace(robot); // its views are never read before the growth
+  // Grow the memory: ever larger batch calls (argument copies of n states) until the views
+  // detach.
+  for (let n = 1 << 12; q.length !== 0; n *= 2) {
+    assert.ok(n <= 1 << 22, 'the wasm memory never grew');
+    const Q = new Float64Array(n * robot.nq);
+    for (let k = 0; k < n; k++) Q.set(state.q, k * robot.nq);
+    robot.forward_dynamics_batch(Q, new Float64Array(n * robot.nv), new Float64Array(n * robot.nv));
+  }
+  assert.deepEqual([v.length, tau.length, ddq.length], [0, 0, 0], 'every old view is detached');
+  assert.throws(() => q.set(state.q), TypeError); // a detached view refuses set() ...
+  q[0] = 1; // ... and silently drops an indexed write
+  assert.equal(q[0], undefined);
+  assert.throws(() => ws.forward_dynamics(robot), { message: 'the `q` view is detached (the wasm memory grew since it was read): read `workspace.q` again' });
+  ({ q, v, tau } = ws);
+  assert.throws(() => ws.forward_dynamics(robot), /the `ddq` view is detached/);
+  ddq = ws.ddq;
+  q.set(state.q);
+  v.set(state.v);
+  tau.set(state.tau);
+  ws.forward_dynamics(robot);
+  assert.deepEqual(ddq, want, 'refreshed views give the result');
+  // A workspace whose views were not read before the growth holds no detached view.
+  untouched.forward_dynamics(robot);
+  assert.ok(untouched.ddq.every((x) => x === 0), 'at rest, no force: no acceleration');
 });
 
 test('a malformed URDF throws an Error naming the culprit', () => {

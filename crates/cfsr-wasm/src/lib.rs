@@ -20,9 +20,11 @@ mod mission;
 mod orbit;
 mod robot;
 mod sim;
+mod workspace;
 
 pub use drawing::{inertia_box, InertiaBox};
 pub use mission::Mission;
 pub use orbit::{Environment, Orbit};
 pub use robot::Robot;
 pub use sim::{Recording, Simulator};
+pub use workspace::DynamicsWorkspace;

@@ -32,6 +32,17 @@ fn push_transform(out: &mut Vec<f64>, x: &Se3) {
     out.extend_from_slice(&[0.0, 0.0, 0.0, 1.0]);
 }
 
+/// Writes `flat` (n_bodies × 6 row-major, per body `[force (N); moment about the body origin
+/// (N m)]` in the body's axes) into the first n_bodies entries of `out`, after checking its
+/// length and finiteness.
+pub(crate) fn fill_external_forces(model: &Model, flat: &[f64], out: &mut ExternalForces) -> Result<(), Error> {
+    config::check_vector("f_ext", flat, 6 * model.n_bodies())?;
+    for (force, r) in out.forces.iter_mut().zip(flat.chunks_exact(6)) {
+        *force = Force::new(Vector3::new(r[3], r[4], r[5]), Vector3::new(r[0], r[1], r[2]));
+    }
+    Ok(())
+}
+
 /// The first `rows × cols` block of a core matrix, row-major.
 fn block(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64) -> Vec<f64> {
     (0..rows).flat_map(|r| (0..cols).map(move |c| (r, c))).map(|(r, c)| at(r, c)).collect()
@@ -49,11 +60,8 @@ impl Robot {
     /// `f_ext` (n_bodies × 6, rows `[force; moment]` in body axes) → core external forces.
     fn external_forces(&self, f_ext: Option<Vec<f64>>) -> Result<Option<Box<ExternalForces>>, Error> {
         let Some(flat) = f_ext else { return Ok(None) };
-        config::check_vector("f_ext", &flat, 6 * self.model.n_bodies())?;
         let mut out = Box::new(ExternalForces::zero());
-        for (i, r) in flat.chunks_exact(6).enumerate() {
-            out.forces[i] = Force::new(Vector3::new(r[3], r[4], r[5]), Vector3::new(r[0], r[1], r[2]));
-        }
+        fill_external_forces(&self.model, &flat, &mut out)?;
         Ok(Some(out))
     }
 
@@ -240,7 +248,9 @@ impl Robot {
 
     /// Forward dynamics v̇ (nv) solving H v̇ + b = tau + Σ Jᵢᵀ f_extᵢ (articulated-body
     /// algorithm). `f_ext` (optional, n_bodies × 6 row-major): per body `[force (N); moment
-    /// about the body origin (N m)]` in the body's axes.
+    /// about the body origin (N m)]` in the body's axes. Each call copies its arguments and
+    /// returns a new array (≈ 1–3 µs from JavaScript, as much as the ABA itself); for one call
+    /// per state in a loop use a `DynamicsWorkspace`, which does neither.
     pub fn forward_dynamics(
         &mut self,
         q: &[f64],
