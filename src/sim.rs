@@ -34,6 +34,17 @@ pub enum Stop {
     TargetDistance,
 }
 
+impl Stop {
+    /// `"duration"`, `"non_finite"` or `"target_distance"` (the name the bindings report).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::Duration => "duration",
+            Stop::NonFinite => "non_finite",
+            Stop::TargetDistance => "target_distance",
+        }
+    }
+}
+
 /// Samples of a run, one entry per recorded step (reference-frame quantities).
 #[derive(Clone, Debug, Default)]
 pub struct Recording {

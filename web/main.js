@@ -283,7 +283,11 @@ function finish() {
   setRunning(false);
   $('summary').textContent = app.mission.summary_table();
   $('summary').hidden = false;
-  showMessage(`Scenario complete at t = ${app.mission.t.toFixed(1)} s (summary below). Reset to fly it again.`, 'info');
+  if (app.mission.stop === 'non_finite') {
+    showMessage(`Unstable: the state became non-finite after t = ${app.mission.t.toFixed(3)} s (reduce simulation.dt or the gains); the view shows the last finite state. Reset to start again.`);
+  } else {
+    showMessage(`Scenario complete at t = ${app.mission.t.toFixed(1)} s (summary below). Reset to fly it again.`, 'info');
+  }
 }
 
 function advance(wallSeconds) {

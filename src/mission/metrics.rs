@@ -184,12 +184,7 @@ impl Metrics {
         let m = &mut self.summary;
         m.scenario = scenario.name.clone();
         m.mode = self.mode.clone();
-        m.stop = match stop {
-            Stop::Duration => "duration",
-            Stop::NonFinite => "non_finite",
-            Stop::TargetDistance => "target_distance",
-        }
-        .into();
+        m.stop = stop.name().into();
         m.base_delta_v_mps = m.base_force_impulse_ns / self.mass;
         m.propellant_kg = self.mass * (1.0 - (-m.base_delta_v_mps / (self.isp * G0)).exp());
         m.saturated_fraction = if self.steps == 0 { 0.0 } else { self.saturated_steps as f64 / self.steps as f64 };

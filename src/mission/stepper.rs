@@ -145,6 +145,11 @@ impl MissionRun {
         self.stop.is_some()
     }
 
+    /// Why the run ended (`None` while it goes on).
+    pub fn stop(&self) -> Option<Stop> {
+        self.stop
+    }
+
     /// The mode in force (one of [`MODE_NAMES`]).
     pub fn mode(&self) -> &str {
         &self.mode
@@ -253,7 +258,8 @@ impl MissionRun {
     }
 
     /// Integrates one step with the controller of the last [`evaluate`](Self::evaluate)
-    /// (evaluated at the RK4 stage times, `hook` after it). A non-finite state ends the run.
+    /// (evaluated at the RK4 stage times, `hook` after it). A non-finite result ends the run
+    /// and leaves the last finite state; a failed step leaves the state unchanged.
     pub fn advance(&mut self, mut hook: Option<&mut ControlHook<'_>>) -> Result<(), String> {
         let Some(e) = self.evaluation.take().filter(|_| self.stop.is_none()) else {
             return Err("advance needs an evaluated step of an unfinished run".into());
@@ -263,6 +269,7 @@ impl MissionRun {
         let zero = vec![0.0; model.n_joints()];
         let control_data = &mut self.control_data;
         let t = self.sim.t();
+        let (q0, v0) = (self.sim.q().to_vec(), self.sim.v().to_vec());
         let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
             let out = e.controller.compute(model, control_data, provider, t, q, v, &zero)?;
             tau.copy_from_slice(&out.tau[..tau.len()]);
@@ -275,10 +282,11 @@ impl MissionRun {
         if let Some(env) = self.environment.as_mut() {
             env.advance_target(self.sim.t());
         }
-        self.step += 1;
         if self.sim.q().iter().chain(self.sim.v()).any(|x| !x.is_finite()) {
             self.stop = Some(Stop::NonFinite);
+            return self.sim.reset(&q0, &v0, t).map_err(|e| e.to_string());
         }
+        self.step += 1;
         Ok(())
     }
 

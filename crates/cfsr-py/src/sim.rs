@@ -471,14 +471,6 @@ fn call_control(
     Ok(())
 }
 
-fn stop_name(stop: Stop) -> &'static str {
-    match stop {
-        Stop::Duration => "duration",
-        Stop::NonFinite => "non_finite",
-        Stop::TargetDistance => "target_distance",
-    }
-}
-
 fn rows<'py, const N: usize>(py: Python<'py>, rows: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {
     array2_from_vec(py, rows.len(), N, rows.iter().flatten().copied().collect())
 }
@@ -622,7 +614,7 @@ impl Simulator {
                 d.set_item("jacobi_integral", array1(py, &rec.jacobi_integral))?;
             }
         }
-        d.set_item("stop", stop_name(stop))?;
+        d.set_item("stop", stop.name())?;
         Ok(d)
     }
 

@@ -89,20 +89,35 @@ impl Mission {
     }
 
     /// Advances up to `steps` steps (each: the controller at the current state, then one RK4
-    /// step), stopping at the end of the scenario. Returns the number of steps integrated.
-    /// Throws when a step fails (the state stays at the last good step).
+    /// step), stopping at the end of the scenario or at a non-finite state (`finished`, and
+    /// the summary's `stop` is `"non_finite"`; the state is the last finite one). Returns the
+    /// number of steps integrated. Throws an "unstable step" `Error` when a step fails (the
+    /// state stays at the last good step).
     pub fn step(&mut self, steps: usize) -> Result<usize, JsError> {
+        let unstable = |t: f64, e: String| {
+            JsError::new(&format!(
+                "unstable step at t = {t:.3} s: {e} (reduce simulation.dt or the gains); the state is that of \
+                 the last good step"
+            ))
+        };
         let mut done = 0;
         while done < steps && !self.run.is_finished() {
-            let sample = self.run.evaluate(None).map_err(|e| JsError::new(&e))?;
+            let t = self.run.t();
+            let sample = self.run.evaluate(None).map_err(|e| unstable(t, e))?;
             self.last = Some(Command::of(&sample));
             if self.run.is_finished() {
                 break;
             }
-            self.run.advance(None).map_err(|e| JsError::new(&e))?;
-            done += 1;
+            self.run.advance(None).map_err(|e| unstable(t, e))?;
+            done += usize::from(!self.run.is_finished());
         }
         Ok(done)
+    }
+
+    /// Why the run ended: `"duration"` or `"non_finite"`; undefined while it goes on.
+    #[wasm_bindgen(getter)]
+    pub fn stop(&self) -> Option<String> {
+        self.run.stop().map(|s| s.name().to_owned())
     }
 
     /// Forces `mode` from the next step on (`undefined`: back to the scenario's schedule). A

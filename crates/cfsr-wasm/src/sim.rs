@@ -48,14 +48,6 @@ fn call_control(f: &Function, t: f64, q: &[f64], v: &[f64], tau: &mut [f64]) -> 
     Ok(())
 }
 
-fn stop_name(stop: Stop) -> &'static str {
-    match stop {
-        Stop::Duration => "duration",
-        Stop::NonFinite => "non_finite",
-        Stop::TargetDistance => "target_distance",
-    }
-}
-
 /// A deterministic fixed-step simulation of one robot (a copy of its model): in free space
 /// (`new Simulator(robot, dt)`: an inertial reference frame, no gravity) or relative to a
 /// target on an orbit (`Simulator.in_orbit(robot, environment, dt)`). RK4 with step `dt` (s), or adaptive Dormand–Prince 5(4) sub-steps per `dt`; the base
@@ -349,7 +341,7 @@ impl Recording {
     /// Why the run ended: `"duration"`, `"non_finite"` or `"target_distance"`.
     #[wasm_bindgen(getter)]
     pub fn stop(&self) -> String {
-        stop_name(self.stop).to_owned()
+        self.stop.name().to_owned()
     }
 
     /// Time (N, s).
