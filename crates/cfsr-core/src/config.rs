@@ -35,14 +35,14 @@ pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()
 /// PHYSICS.md §4, translation `p`.
 pub fn base_placement(model: &Model, q: &[f64]) -> Result<Se3> {
     check_vector("q", q, model.nq())?;
-    let norm = libm::sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]);
+    let norm = crate::math::sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]);
     if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
         return Err(Error::QuaternionNotUnit { norm });
     }
     for (k, j) in model.joints().iter().enumerate() {
         if j.kind == JointKind::Continuous {
             let cs = model.joint_q(k, q);
-            let n = libm::sqrt(cs[0] * cs[0] + cs[1] * cs[1]);
+            let n = crate::math::sqrt(cs[0] * cs[0] + cs[1] * cs[1]);
             if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
                 return Err(Error::ContinuousJointNotUnit { joint: model.joint_names()[k], norm: n });
             }
@@ -105,7 +105,7 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, out: &mut [f64]) 
 /// SE(3) exponential of the body twist `(v, ω)` (displacement over unit time).
 fn exp6(v: &Vector3<f64>, w: &Vector3<f64>) -> Se3 {
     let t2 = w.norm_squared();
-    let t = libm::sqrt(t2);
+    let t = crate::math::sqrt(t2);
     let wx = skew(w);
     let (a, b, c) = if t < 1e-4 {
         // Taylor series to beyond f64 precision at this angle.
@@ -163,7 +163,7 @@ pub fn random_configuration(model: &Model, seed: u64, out: &mut [f64]) -> Result
     // Shoemake's uniform random rotation.
     let (u1, u2, u3) = (rng.uniform(), rng.uniform(), rng.uniform());
     let tau = 2.0 * core::f64::consts::PI;
-    let (a, b) = (libm::sqrt(1.0 - u1), libm::sqrt(u1));
+    let (a, b) = (crate::math::sqrt(1.0 - u1), crate::math::sqrt(u1));
     out[3] = a * libm::sin(tau * u2);
     out[4] = a * libm::cos(tau * u2);
     out[5] = b * libm::sin(tau * u3);

@@ -27,6 +27,7 @@ pub mod dynamics;
 mod error;
 pub mod integrate;
 pub mod kinematics;
+mod math;
 pub mod model;
 mod name;
 pub mod orbit;

@@ -376,7 +376,7 @@ pub fn joint_angle(model: &Model, q: &[f64], k: usize) -> f64 {
 
 /// Scales a 3-vector down to magnitude `max`; true if it did.
 fn saturate(x: &mut [f64], max: f64) -> bool {
-    let norm = libm::sqrt(x.iter().map(|a| a * a).sum::<f64>());
+    let norm = crate::math::sqrt(x.iter().map(|a| a * a).sum::<f64>());
     if norm > max {
         x.iter_mut().for_each(|a| *a *= max / norm);
         return true;

@@ -1,10 +1,7 @@
-use nalgebra::Vector6;
-
 use crate::{
     config::check_vector,
     dynamics::{base_wrench, write_public6, ExternalForces, RootMotion},
     kinematics::{base_twist, update_base_relative_placements},
-    spatial::Motion,
     Data, Error, Model, Result,
 };
 
@@ -84,13 +81,8 @@ pub fn aba<'d>(
 
     // Base: a_0 = I_A0⁻¹ (Q_0 − p_A0) (PHYSICS.md §8.4 with S_0 = E6).
     let u0 = base_wrench(tau) - data.articulated_bias[0];
-    let chol = data.articulated[0]
-        .to_matrix()
-        .cholesky()
-        .ok_or(Error::NotPositiveDefinite { what: "articulated inertia of the base" })?;
-    let a0v =
-        chol.solve(&Vector6::new(u0.angular.x, u0.angular.y, u0.angular.z, u0.linear.x, u0.linear.y, u0.linear.z));
-    let a0 = Motion::new(a0v.fixed_rows::<3>(0).into_owned(), a0v.fixed_rows::<3>(3).into_owned());
+    let a0 =
+        data.articulated[0].solve(&u0).ok_or(Error::NotPositiveDefinite { what: "articulated inertia of the base" })?;
     let nudot_b = a0 - base.act_inv_motion(&root.acceleration) - data.aba_c[0];
     data.aba_a[0] = a0;
 

@@ -73,7 +73,7 @@ fn cholesky_solve(m: &mut [[f64; MAX_NV]; MAX_NV], n: usize, rhs: &mut [f64; MAX
         if d.is_nan() || d <= 0.0 {
             return Err(Error::NotPositiveDefinite { what: "free-coordinate block H_FF of the mass matrix" });
         }
-        let d = libm::sqrt(d);
+        let d = crate::math::sqrt(d);
         m[j][j] = d;
         for i in j + 1..n {
             m[i][j] = (m[i][j] - (0..j).map(|k| m[i][k] * m[j][k]).sum::<f64>()) / d;

@@ -109,7 +109,7 @@ where
         for i in 0..nv {
             scaled(v[i], &|s| kv[s][i]);
         }
-        let err = libm::sqrt(sum / (nq + nv) as f64);
+        let err = crate::math::sqrt(sum / (nq + nv) as f64);
         if !err.is_finite() {
             return Err(Error::NonFinite { what: "integration error estimate", index: 0 });
         }

@@ -11,7 +11,7 @@ pub fn configuration_rate(model: &Model, q: &[f64], v: &[f64], qdot: &mut [f64])
         }
     }
     let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
-    let norm = libm::sqrt(x * x + y * y + z * z + w * w);
+    let norm = crate::math::sqrt(x * x + y * y + z * z + w * w);
     if !(norm > 0.0 && norm.is_finite()) {
         return Err(Error::QuaternionNotUnit { norm });
     }
@@ -54,7 +54,7 @@ pub fn normalize_configuration(model: &Model, q: &mut [f64]) -> Result<()> {
 }
 
 fn normalize(x: &mut [f64]) {
-    let n = libm::sqrt(x.iter().map(|v| v * v).sum::<f64>());
+    let n = crate::math::sqrt(x.iter().map(|v| v * v).sum::<f64>());
     if n > 0.0 {
         x.iter_mut().for_each(|v| *v /= n);
     }

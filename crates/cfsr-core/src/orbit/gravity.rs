@@ -9,9 +9,9 @@ pub fn differential_gravity(mu: f64, r_t: &Vector3<f64>, r: &Vector3<f64>) -> Ve
     let q = r.dot(&(r + r_t * 2.0)) / rt2;
     // (1 + q)^{3/2} as w·√w: a square root instead of `pow` (the costliest call of a step).
     let w = 1.0 + q;
-    let s = w * libm::sqrt(w);
+    let s = w * crate::math::sqrt(w);
     let f = q * (3.0 + 3.0 * q + q * q) / ((1.0 + s) * s);
-    (-r + (r_t + r) * f) * (mu / (rt2 * libm::sqrt(rt2)))
+    (-r + (r_t + r) * f) * (mu / (rt2 * crate::math::sqrt(rt2)))
 }
 
 /// Linearised differential gravity `(μ/|R_t|³)(3 x̂ x̂ᵀ − E3) r` (m/s²), x̂ = R_t/|R_t|: the
@@ -27,5 +27,5 @@ pub fn differential_gravity_linear(mu: f64, r_t: &Vector3<f64>, r: &Vector3<f64>
 /// `(3μ/|R|⁵) R × (I R)`.
 pub fn gravity_gradient_torque(mu: f64, r_com: &Vector3<f64>, inertia: &Matrix3<f64>) -> Vector3<f64> {
     let r2 = r_com.norm_squared();
-    r_com.cross(&(inertia * r_com)) * (3.0 * mu / (r2 * r2 * libm::sqrt(r2)))
+    r_com.cross(&(inertia * r_com)) * (3.0 * mu / (r2 * r2 * crate::math::sqrt(r2)))
 }

@@ -10,7 +10,7 @@ use crate::{Error, Result};
 /// `−(3/2) J2 μ R_E² / |r|⁵ [x(1 − 5z²/r²), y(1 − 5z²/r²), z(3 − 5z²/r²)]`.
 pub fn j2_acceleration(r_eci: &Vector3<f64>) -> Vector3<f64> {
     let r2 = r_eci.norm_squared();
-    let k = -1.5 * EARTH_J2 * EARTH_MU * EARTH_RADIUS * EARTH_RADIUS / (r2 * r2 * libm::sqrt(r2));
+    let k = -1.5 * EARTH_J2 * EARTH_MU * EARTH_RADIUS * EARTH_RADIUS / (r2 * r2 * crate::math::sqrt(r2));
     let w = 5.0 * r_eci.z * r_eci.z / r2;
     Vector3::new(r_eci.x * (1.0 - w), r_eci.y * (1.0 - w), r_eci.z * (3.0 - w)) * k
 }

@@ -84,13 +84,13 @@ impl TargetOrbit {
             return Err(Error::InvalidOrbit);
         }
         let nu = elements.true_anomaly;
-        let ecc_anomaly = libm::atan2(libm::sqrt(1.0 - e * e) * libm::sin(nu), e + libm::cos(nu));
+        let ecc_anomaly = libm::atan2(crate::math::sqrt(1.0 - e * e) * libm::sin(nu), e + libm::cos(nu));
         let a = elements.semi_major_axis;
         Ok(Self {
             elements,
             mu,
             mean_anomaly_epoch: ecc_anomaly - e * libm::sin(ecc_anomaly),
-            mean_motion: libm::sqrt(mu / (a * a * a)),
+            mean_motion: crate::math::sqrt(mu / (a * a * a)),
         })
     }
 
@@ -174,7 +174,7 @@ impl TargetOrbit {
             }
         }
         let (se, ce) = libm::sincos(big_e);
-        let b = a * libm::sqrt(1.0 - e * e);
+        let b = a * crate::math::sqrt(1.0 - e * e);
         let radius = a * (1.0 - e * ce);
         let edot = self.mean_motion / (1.0 - e * ce);
         let pos_pf = Vector3::new(a * (ce - e), b * se, 0.0);

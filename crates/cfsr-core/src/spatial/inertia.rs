@@ -165,6 +165,22 @@ impl ArticulatedInertia {
         self.linear -= ul * u.linear.transpose();
     }
 
+    /// The motion `a` with `I_A a = f` (Cholesky of the 6×6 matrix, unrolled on fixed arrays:
+    /// the ABA's base solve, PHYSICS.md §8.4); `None` unless `I_A` is positive definite.
+    pub fn solve(&self, f: &Force) -> Option<Motion> {
+        let mut m = [[0.0; 6]; 6];
+        for r in 0..3 {
+            for c in 0..3 {
+                m[r][c] = self.angular[(r, c)];
+                m[r + 3][c] = self.coupling[(c, r)];
+                m[r + 3][c + 3] = self.linear[(r, c)];
+            }
+        }
+        let mut x = [f.angular.x, f.angular.y, f.angular.z, f.linear.x, f.linear.y, f.linear.z];
+        cholesky_solve6(&mut m, &mut x)?;
+        Some(Motion::new(Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5])))
+    }
+
     /// The full 6×6 matrix, Featherstone order `[angular; linear]`.
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let mut m = Matrix6::zeros();
@@ -183,4 +199,30 @@ impl AddAssign for ArticulatedInertia {
         self.coupling += o.coupling;
         self.linear += o.linear;
     }
+}
+
+/// Solves `m x = b` in place (`b` becomes `x`) for a symmetric positive-definite `m`, reading
+/// its lower triangle, which becomes the Cholesky factor `L` (`m = L Lᵀ`). `None` when a
+/// pivot is not positive and finite.
+fn cholesky_solve6(m: &mut [[f64; 6]; 6], b: &mut [f64; 6]) -> Option<()> {
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    for j in 0..6 {
+        let row_j = m[j];
+        let d = row_j[j] - dot(&row_j[..j], &row_j[..j]);
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let ljj = crate::math::sqrt(d);
+        m[j][j] = ljj;
+        for row in m.iter_mut().skip(j + 1) {
+            row[j] = (row[j] - dot(&row[..j], &row_j[..j])) / ljj;
+        }
+    }
+    for i in 0..6 {
+        b[i] = (b[i] - dot(&m[i][..i], &b[..i])) / m[i][i];
+    }
+    for i in (0..6).rev() {
+        b[i] = (b[i] - (i + 1..6).map(|k| m[k][i] * b[k]).sum::<f64>()) / m[i][i];
+    }
+    Some(())
 }
