@@ -3,8 +3,8 @@
 // `cfsr run --summary` of the same scenario: every metric to 1e-9 relative. Not 1e-12 as
 // the single evaluations and 100-step runs of test_node.mjs (bit-identical): sin, cos, acos
 // and exp come from glibc natively and from Rust's libm in wasm, which differ in the last bit
-// for some arguments, and 7500 closed-loop steps amplify that (the controlled-floating run
-// stays bit-identical; the worst difference is printed at the end). Plus the error paths.
+// for some arguments, and 7500 closed-loop steps amplify that (the worst difference is
+// printed at the end; 1e-11 to 1e-10 measured). Plus the error paths.
 //
 //   CFSR_WASM_PKG=<wasm-bindgen --target nodejs output dir> CFSR_BIN=<native cfsr>
 //   node --test tests/wasm/test_mission.mjs
