@@ -54,7 +54,7 @@ pub struct MissionRun {
 }
 
 /// The base pose in `q`.
-pub(super) fn base_pose(q: &[f64]) -> Pose {
+fn base_pose(q: &[f64]) -> Pose {
     Pose {
         r_bt_t: Vector3::new(q[0], q[1], q[2]),
         q_tb: UnitQuaternion::new_normalize(Quaternion::new(q[6], q[3], q[4], q[5])),
@@ -62,7 +62,7 @@ pub(super) fn base_pose(q: &[f64]) -> Pose {
 }
 
 /// Checks a mode name against [`MODE_NAMES`].
-pub(super) fn check_mode(name: &str) -> Result<(), String> {
+fn check_mode(name: &str) -> Result<(), String> {
     if MODE_NAMES.contains(&name) {
         Ok(())
     } else {
