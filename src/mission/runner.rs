@@ -101,17 +101,7 @@ impl Mission {
             let o = &scenario.orbit;
             let orbit = match o.a {
                 None => TargetOrbit::circular(EARTH_RADIUS + o.altitude),
-                Some(a) => TargetOrbit::keplerian(
-                    KeplerianElements {
-                        semi_major_axis: a,
-                        eccentricity: o.e,
-                        inclination: o.i,
-                        raan: o.raan,
-                        argument_of_periapsis: o.argp,
-                        true_anomaly: o.nu,
-                    },
-                    EARTH_MU,
-                ),
+                Some(a) => TargetOrbit::keplerian(KeplerianElements::new(a, o.e, o.i, o.raan, o.argp, o.nu), EARTH_MU),
             }
             .map_err(|e| format!("scenario: `orbit`: {e}"))?;
             let gravity = match scenario.environment.relative_gravity.as_str() {

@@ -69,14 +69,7 @@ impl Orbit {
         text_signature = "(a, e=0.0, i=0.0, raan=0.0, argp=0.0, nu=0.0, mu=398600441800000.0)"
     )]
     fn keplerian(a: f64, e: f64, i: f64, raan: f64, argp: f64, nu: f64, mu: f64) -> PyResult<Self> {
-        let elements = KeplerianElements {
-            semi_major_axis: a,
-            eccentricity: e,
-            inclination: i,
-            raan,
-            argument_of_periapsis: argp,
-            true_anomaly: nu,
-        };
+        let elements = KeplerianElements::new(a, e, i, raan, argp, nu);
         TargetOrbit::keplerian(elements, mu).map(|inner| Self { inner }).map_err(core_err)
     }
 

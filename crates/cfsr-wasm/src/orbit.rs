@@ -40,14 +40,7 @@ impl Orbit {
     /// true anomaly `nu` (rad), about a body of gravitational parameter `mu` (m³/s²; the
     /// Earth's if omitted).
     pub fn keplerian(a: f64, e: f64, i: f64, raan: f64, argp: f64, nu: f64, mu: Option<f64>) -> Result<Orbit, JsError> {
-        let elements = KeplerianElements {
-            semi_major_axis: a,
-            eccentricity: e,
-            inclination: i,
-            raan,
-            argument_of_periapsis: argp,
-            true_anomaly: nu,
-        };
+        let elements = KeplerianElements::new(a, e, i, raan, argp, nu);
         Ok(Self { inner: TargetOrbit::keplerian(elements, mu.unwrap_or(EARTH_MU))? })
     }
 

@@ -20,6 +20,20 @@ pub struct KeplerianElements {
     pub true_anomaly: f64,
 }
 
+impl KeplerianElements {
+    /// The elements in their classical order: `a` (m), `e`, `i`, `raan`, `argp`, `nu` (rad).
+    pub const fn new(a: f64, e: f64, i: f64, raan: f64, argp: f64, nu: f64) -> Self {
+        Self {
+            semi_major_axis: a,
+            eccentricity: e,
+            inclination: i,
+            raan,
+            argument_of_periapsis: argp,
+            true_anomaly: nu,
+        }
+    }
+}
+
 /// The target's (Keplerian, two-body) orbit: the motion of the reference frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TargetOrbit {
