@@ -57,6 +57,9 @@ pub enum Error {
     StepSizeUnderflow { t: f64 },
     /// A matrix that must be positive definite is not (numerically): `what` names it.
     NotPositiveDefinite { what: &'static str },
+    /// A model blob (docs/onboard.md#model-blob) is truncated, corrupted or malformed at byte
+    /// `offset`; `what` says how.
+    InvalidBlob { offset: usize, what: &'static str },
 }
 
 /// Why a rotational inertia was rejected (validation on load, docs/model.md#robot-description).
@@ -140,6 +143,7 @@ impl fmt::Display for Error {
                 )
             }
             Error::NotPositiveDefinite { what } => write!(f, "{what} is not positive definite"),
+            Error::InvalidBlob { offset, what } => write!(f, "model blob is invalid at byte {offset}: {what}"),
         }
     }
 }
