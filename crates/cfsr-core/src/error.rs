@@ -57,6 +57,8 @@ pub enum Error {
     StepSizeUnderflow { t: f64 },
     /// A matrix that must be positive definite is not (numerically): `what` names it.
     NotPositiveDefinite { what: &'static str },
+    /// A target-body or grasp setting is out of range (`what` names it, docs/capture.md).
+    InvalidCapture { what: &'static str },
     /// A model blob (docs/onboard.md#model-blob) is truncated, corrupted or malformed at byte
     /// `offset`; `what` says how.
     InvalidBlob { offset: usize, what: &'static str },
@@ -143,6 +145,7 @@ impl fmt::Display for Error {
                 )
             }
             Error::NotPositiveDefinite { what } => write!(f, "{what} is not positive definite"),
+            Error::InvalidCapture { what } => write!(f, "capture setting out of range: {what}"),
             Error::InvalidBlob { offset, what } => write!(f, "model blob is invalid at byte {offset}: {what}"),
         }
     }

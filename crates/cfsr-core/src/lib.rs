@@ -35,6 +35,7 @@ pub mod parse;
 pub mod report;
 pub mod robots;
 pub mod spatial;
+pub mod target;
 
 pub use data::{Data, Matrix6xNv, MatrixNv, VectorNv};
 pub use error::{Error, InertiaDefect, Result};
