@@ -17,4 +17,6 @@ pub mod plot;
 #[cfg(feature = "viz")]
 pub mod render;
 pub mod sim;
+#[cfg(feature = "table")]
+pub mod table;
 pub mod urdf;

@@ -1,0 +1,4 @@
+//! Campaign engine tests (docs/campaigns.md): the columnar table writer, campaign files,
+//! dispersions and their statistics, and runs reproduced from their materialized scenario.
+
+mod table;
