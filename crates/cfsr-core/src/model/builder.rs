@@ -136,6 +136,16 @@ impl Model {
         Ok(())
     }
 
+    /// Replaces the mass properties of `body` (a [`Body`], validated when it was made): how
+    /// per-body overrides of a scenario are applied.
+    pub fn set_body(&mut self, body: usize, properties: Body) -> Result<()> {
+        if body >= self.n_bodies() {
+            return Err(Error::UnknownBody { index: body });
+        }
+        self.bodies[body] = properties;
+        Ok(())
+    }
+
     /// Checks that every body — after fixed links were merged into it — has a finite mass
     /// > 0 (a massless moving body makes the mass matrix singular).
     pub fn check_masses(&self) -> Result<()> {
