@@ -1,0 +1,238 @@
+"""Monte Carlo campaigns from Python: locally on all cores, or on a Dask cluster.
+
+A campaign file (docs/campaigns.md) describes a scenario, a run count, a seed and the
+dispersions. Every run is sampled and flown by the Rust core: run ``i`` depends only on the
+campaign and ``i``, so the rows are the same whatever the executor, the chunking or the worker
+count. This module only splits the run indices ``[0, runs)`` into chunks, runs each chunk with
+the GIL released and assembles the rows in run order.
+
+>>> import cfsr.campaign
+>>> rows = cfsr.campaign.run("examples/campaigns/capture_dispersions.toml")  # all local cores
+>>> from dask.distributed import Client
+>>> rows = cfsr.campaign.run("capture_dispersions.toml", client=Client("tcp://head:8786"), out="results")
+
+Needs the optional dependencies of ``pip install cfsr[campaign]`` (pandas, pyarrow and, for a
+cluster, ``dask[distributed]``).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import hashlib
+import os
+from pathlib import Path
+from typing import Any, Callable, Dict, Iterator, List, Optional, Tuple, Union
+
+from . import _cfsr
+
+__all__ = ["Campaign", "run", "run_chunk", "default_chunk"]
+
+#: Runs per chunk at most by default: with the default scenario (about 0.3 s a run) the Dask
+#: overhead of one chunk (a few ms, measured by benches/campaign.py) is well under 1 %.
+MAX_DEFAULT_CHUNK = 16
+#: Chunks per worker at least by default, so that a slow or lost chunk does not idle the others.
+CHUNKS_PER_WORKER = 4
+
+#: The Arrow type of each column type of the Rust tables (``cfsr::table::ColumnType``).
+_ARROW_TYPES = {"f64": "float64", "i64": "int64", "u64": "uint64", "bool": "bool_", "str": "string"}
+
+
+class Campaign:
+    """A campaign file or text, validated by the Rust core.
+
+    ``source`` is a path (``str`` without a newline or ``os.PathLike``) or the TOML text itself
+    (a ``str`` holding a newline). A relative scenario path in the campaign resolves against
+    the file's directory, or against ``base_dir`` (default: the current directory) for text.
+    Raises ``ValueError`` naming the offending key for an invalid campaign, ``OSError`` when
+    the file cannot be read.
+    """
+
+    def __init__(self, source: Union[str, "os.PathLike[str]"], base_dir: Optional[Union[str, "os.PathLike[str]"]] = None):
+        if isinstance(source, str) and "\n" in source:
+            self.text = source
+            self.base_dir = str(Path(base_dir if base_dir is not None else os.getcwd()).resolve())
+        else:
+            path = Path(source)
+            self.text = path.read_text(encoding="utf-8")
+            self.base_dir = str((Path(base_dir) if base_dir is not None else path.parent).resolve())
+        self.runs: int = _cfsr.campaign_runs(self.text, self.base_dir)
+        self.columns: List[Tuple[str, str]] = _cfsr.campaign_columns(self.text, self.base_dir)
+
+    def materialize(self, index: int) -> str:
+        """The complete scenario TOML of run ``index`` (``cfsr run`` of it reproduces the row)."""
+        return _cfsr.campaign_materialize(self.text, self.base_dir, index)
+
+    def key(self) -> str:
+        """A digest of the campaign text and base directory: names its Dask tasks."""
+        return hashlib.sha256(f"{self.base_dir}\0{self.text}".encode()).hexdigest()[:16]
+
+    def chunks(self, chunk: int) -> List[Tuple[int, int]]:
+        """The run ranges ``[start, stop)`` of ``chunk`` runs each (the last one shorter)."""
+        if chunk < 1:
+            raise ValueError(f"`chunk` must be at least 1, got {chunk}")
+        return [(s, min(s + chunk, self.runs)) for s in range(0, self.runs, chunk)]
+
+
+def run_chunk(text: str, base_dir: str, start: int, stop: int) -> Dict[str, Any]:
+    """Runs ``[start, stop)`` of the campaign ``text`` with the GIL released; returns its
+    columns (name -> numpy array, or list of str). A pure function of its arguments: the Dask
+    task of one chunk, recomputed as is on another worker if its worker is lost."""
+    return _cfsr.campaign_chunk(text, base_dir, start, stop)
+
+
+def default_chunk(runs: int, workers: int) -> int:
+    """The default chunk size: at most ``MAX_DEFAULT_CHUNK`` runs and at least
+    ``CHUNKS_PER_WORKER`` chunks per worker (at least one run)."""
+    per_worker = -(-runs // max(1, workers * CHUNKS_PER_WORKER))
+    return max(1, min(MAX_DEFAULT_CHUNK, per_worker))
+
+
+def _local_workers() -> int:
+    """Logical cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def _dask_workers(client: Any) -> int:
+    """Worker threads of the cluster behind ``client`` (at least 1)."""
+    info = client.scheduler_info()
+    return max(1, sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()))
+
+
+def _local_results(campaign: Campaign, ranges: List[Tuple[int, int]], workers: int) -> Iterator[Tuple[int, Dict[str, Any]]]:
+    """Chunks on a thread pool of ``workers`` threads (each chunk releases the GIL), yielded as
+    they finish."""
+    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(run_chunk, campaign.text, campaign.base_dir, s, e): s for s, e in ranges}
+        for future in concurrent.futures.as_completed(futures):
+            yield futures[future], future.result()
+
+
+def _dask_results(campaign: Campaign, ranges: List[Tuple[int, int]], client: Any) -> Iterator[Tuple[int, Dict[str, Any]]]:
+    """Chunks as Dask tasks on ``client``'s cluster, yielded as they finish. Each task is a
+    pure function of (campaign text, base directory, start, stop) with a deterministic key,
+    so the scheduler recomputes the chunk of a lost worker elsewhere and a chunk is never
+    counted twice."""
+    from dask.distributed import as_completed
+
+    key = campaign.key()
+    futures = [
+        client.submit(run_chunk, campaign.text, campaign.base_dir, s, e, key=f"cfsr-campaign-{key}-{s}-{e}", pure=True)
+        for s, e in ranges
+    ]
+    starts = {f.key: s for f, (s, _) in zip(futures, ranges)}
+    finished = as_completed(futures)
+    del futures  # `finished` holds each future until its chunk is consumed, then it is released
+    for future in finished:
+        yield starts[future.key], future.result()
+        future.release()
+
+
+class _RunOrderWriter:
+    """Writes finished chunks to ``DIR/runs.parquet`` in run order, one row group per chunk:
+    a chunk that finishes early waits in memory until the chunks before it are written."""
+
+    def __init__(self, path: Path, schema: Any):
+        import pyarrow.parquet as pq
+
+        self._writer = pq.ParquetWriter(str(path), schema, compression="snappy")
+        self._waiting: Dict[int, Tuple[int, Any]] = {}
+        self.next_start = 0
+
+    def add(self, start: int, stop: int, table: Any) -> None:
+        """Queues the chunk ``[start, stop)`` and writes every chunk now in run order."""
+        self._waiting[start] = (stop, table)
+        while self.next_start in self._waiting:
+            stop, ready = self._waiting.pop(self.next_start)
+            self._writer.write_table(ready)
+            self.next_start = stop
+
+    def close(self) -> None:
+        """Finishes the file (its footer)."""
+        self._writer.close()
+
+
+def _schema(columns: List[Tuple[str, str]]) -> Any:
+    """The Arrow schema of the campaign's columns: required (non-null) fields, as the Rust
+    writer of ``cfsr campaign`` declares them."""
+    import pyarrow as pa
+
+    return pa.schema([pa.field(name, getattr(pa, _ARROW_TYPES[kind])(), nullable=False) for name, kind in columns])
+
+
+def _table(columns: List[Tuple[str, str]], chunk: Dict[str, Any], schema: Any) -> Any:
+    """The pyarrow table of one chunk's columns, in the campaign's column order."""
+    import pyarrow as pa
+
+    return pa.Table.from_arrays([pa.array(chunk[name], type=schema.field(name).type) for name, _ in columns], schema=schema)
+
+
+def run(
+    campaign: Union[str, "os.PathLike[str]", Campaign],
+    client: Any = None,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    chunk: Optional[int] = None,
+    workers: Optional[int] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> Any:
+    """Runs every run of ``campaign`` and returns one row per run, in run order, as a
+    ``pandas.DataFrame`` with the columns of ``runs.parquet`` (docs/campaigns.md).
+
+    * ``campaign``: a campaign file path, its TOML text or a ``Campaign``;
+    * ``client``: a ``dask.distributed.Client``: every chunk is a Dask task on its cluster
+      (``LocalCluster``, ``SLURMCluster``, ``KubeCluster``, ...); None: threads on this
+      machine (``workers``, default all cores), each chunk with the GIL released;
+    * ``out``: a directory that receives ``runs.parquet`` (written in run order as chunks
+      finish), ``summary.json`` and ``report.html``, as ``cfsr campaign --out``;
+    * ``chunk``: runs per chunk (default ``default_chunk(runs, workers)``);
+    * ``progress``: called as ``progress(runs_done, runs)`` after each chunk.
+
+    The rows equal those of ``cfsr campaign`` bit for bit, except ``wall_s``.
+    """
+    import pandas as pd
+    import pyarrow as pa
+
+    if not isinstance(campaign, Campaign):
+        campaign = Campaign(campaign)
+    if client is None:
+        n_workers = workers if workers is not None else _local_workers()
+        if n_workers < 1:
+            raise ValueError(f"`workers` must be at least 1, got {n_workers}")
+    elif workers is not None:
+        raise ValueError("`workers` is for the local executor; a Dask cluster sets its own")
+    else:
+        n_workers = _dask_workers(client)
+    size = chunk if chunk is not None else default_chunk(campaign.runs, n_workers)
+    ranges = campaign.chunks(size)
+    stops = dict(ranges)
+    results = _local_results(campaign, ranges, n_workers) if client is None else _dask_results(campaign, ranges, client)
+
+    schema = _schema(campaign.columns)
+    writer = None
+    if out is not None:
+        out_dir = Path(out)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        writer = _RunOrderWriter(out_dir / "runs.parquet", schema)
+    tables: Dict[int, Any] = {}
+    done = 0
+    try:
+        for start, columns in results:
+            if start in tables:  # a chunk is a pure function: a second copy is the same rows
+                continue
+            table = _table(campaign.columns, columns, schema)
+            tables[start] = table
+            if writer is not None:
+                writer.add(start, stops[start], table)
+            done += stops[start] - start
+            if progress is not None:
+                progress(done, campaign.runs)
+    finally:
+        if writer is not None:
+            writer.close()
+    ordered = [tables[s] for s, _ in ranges]
+    frame = (pa.concat_tables(ordered) if ordered else schema.empty_table()).to_pandas()
+    if out is not None:
+        _cfsr.campaign_report(campaign.text, campaign.base_dir, str(Path(out)))
+    return pd.DataFrame(frame)
