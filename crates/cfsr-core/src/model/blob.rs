@@ -86,7 +86,8 @@ impl Model {
     /// truncated, corrupted (CRC) or malformed blob, and with the builder's errors on an
     /// invalid robot.
     pub fn from_blob(blob: &[u8]) -> Result<Model> {
-        let payload_len = blob.len().checked_sub(4).ok_or(Error::InvalidBlob { offset: 0, what: "shorter than a CRC" })?;
+        let payload_len =
+            blob.len().checked_sub(4).ok_or(Error::InvalidBlob { offset: 0, what: "shorter than a CRC" })?;
         let (payload, crc) = blob.split_at(payload_len);
         if crc32(payload).to_le_bytes() != crc {
             return Err(Error::InvalidBlob { offset: payload_len, what: "CRC-32 does not match the contents" });
