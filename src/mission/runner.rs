@@ -60,9 +60,11 @@ impl Mission {
     }
 
     /// [`Mission::new`] flying `model` instead of the scenario's robot (`robot.urdf` is
-    /// ignored; the joints start at `arm.initial_joints`, else at zero).
-    pub fn with_model(scenario: &Scenario, model: Model) -> Result<Self, MissionError> {
+    /// ignored; `robot.bodies` overrides apply; the joints start at `arm.initial_joints`, else
+    /// at zero).
+    pub fn with_model(scenario: &Scenario, mut model: Model) -> Result<Self, MissionError> {
         scenario.validate()?;
+        super::apply_body_overrides(&mut model, &scenario.robot.bodies)?;
         let end_effector = match &scenario.robot.end_effector {
             Some(name) => model
                 .frame_index(name)

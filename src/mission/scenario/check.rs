@@ -49,6 +49,10 @@ fn check_known_keys(table: &Table) -> Result<(), ScenarioError> {
             if has(&key) {
                 continue;
             }
+            if has_prefix(&format!("{key}.<name>.")) {
+                check_named_tables(&key, value)?;
+                continue;
+            }
             let list = format!("{key}[].");
             if !has_prefix(&list) {
                 return Err(ScenarioError::UnknownKey { key });
@@ -73,6 +77,24 @@ fn check_known_keys(table: &Table) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// Checks a table of named tables (`robot.bodies.<name>.mass`): each entry is a table whose
+/// keys are fields `KEY.<name>.LEAF`.
+fn check_named_tables(key: &str, value: &Value) -> Result<(), ScenarioError> {
+    let Value::Table(named) = value else {
+        return Err(ScenarioError::WrongType { key: key.to_owned(), expected: "a table", value: show(value) });
+    };
+    for (name, entry) in named {
+        let Value::Table(entry) = entry else {
+            return Err(ScenarioError::WrongType { key: format!("{key}.{name}"), expected: "a table", value: show(entry) });
+        };
+        if let Some(unknown) = entry.keys().find(|leaf| !FIELDS.iter().any(|f| f.key == format!("{key}.<name>.{leaf}")))
+        {
+            return Err(ScenarioError::UnknownKey { key: format!("{key}.{name}.{unknown}") });
+        }
+    }
+    Ok(())
+}
+
 /// The values of `field` in `table` with their dotted keys (one per array element for
 /// `a.b[].c`; `None` where absent).
 fn values_mut<'t>(table: &'t mut Table, field: &Field) -> Vec<(String, Option<&'t mut Value>)> {
@@ -85,6 +107,17 @@ fn values_mut<'t>(table: &'t mut Table, field: &Field) -> Vec<(String, Option<&'
         let absent = if leaf.contains("[]") { Vec::new() } else { vec![(field.key.to_owned(), None)] };
         return absent;
     };
+    if let Some((named, item_key)) = leaf.split_once(".<name>.") {
+        let Some(Value::Table(entries)) = section_table.get_mut(named) else {
+            return Vec::new();
+        };
+        return entries
+            .iter_mut()
+            .map(|(name, item)| {
+                (format!("{section}.{named}.{name}.{item_key}"), item.as_table_mut().and_then(|t| t.get_mut(item_key)))
+            })
+            .collect();
+    }
     match leaf.split_once("[].") {
         None => vec![(field.key.to_owned(), section_table.get_mut(leaf))],
         Some((list, item_key)) => {

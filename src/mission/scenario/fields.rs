@@ -152,6 +152,27 @@ pub const FIELDS: &[Field] = &[
         "`end_effector`, else the model's last frame",
         "Frame the grasp task moves.",
     ),
+    optional(
+        "robot.bodies.<name>.mass",
+        real(Gt(0.0), Ge(1.0e9)),
+        "kg",
+        "the model's mass",
+        "Mass of body `<name>` (a link of the robot; `base` is the free-flying base).",
+    ),
+    optional(
+        "robot.bodies.<name>.com",
+        vec3(Limit::Unbounded, Limit::Unbounded),
+        "m",
+        "the model's centre of mass",
+        "Centre of mass of the body, body frame.",
+    ),
+    optional(
+        "robot.bodies.<name>.inertia",
+        Kind::Vector { len: 6, min: Limit::Unbounded, max: Limit::Unbounded },
+        "kg m²",
+        "the model's inertia",
+        "Inertia about the centre of mass, body axes, `[ixx, iyy, izz, ixy, ixz, iyz]`; checked positive definite with principal moments obeying the triangle inequality.",
+    ),
     field(
         "orbit.altitude",
         real(Gt(0.0), Ge(1.0e9)),

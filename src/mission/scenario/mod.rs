@@ -3,15 +3,18 @@
 //! optional (the defaults are the built-in approach-and-capture case); unknown keys and
 //! out-of-range values are errors that name the key.
 
+mod bodies;
 mod check;
 mod error;
 mod fields;
 mod reference;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
 pub use error::ScenarioError;
 pub use fields::{Field, Kind, Limit, FIELDS, MAX_STEP_TIMES_RATE, MODE_NAMES, TASK_NAMES};
 pub use reference::scenario_reference_markdown;
@@ -62,6 +65,10 @@ pub struct RobotSpec {
     pub urdf: Option<PathBuf>,
     /// End-effector frame name (default `end_effector`, else the model's last frame).
     pub end_effector: Option<String>,
+    /// Mass-property overrides by body name (`base`: the free-flying base), applied to the
+    /// model before the run.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub bodies: BTreeMap<String, BodyOverride>,
 }
 
 /// `[orbit]`: circular at `altitude`, or Keplerian when `a` is given.
