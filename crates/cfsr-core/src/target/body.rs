@@ -44,10 +44,7 @@ impl BodyState {
     ) -> Self {
         let (vb, wb) = (q_tc.inverse_transform_vector(v_ct_t), q_tc.inverse_transform_vector(w_ct_t));
         let c = q_tc.coords;
-        Self {
-            q: [r_ct_t.x, r_ct_t.y, r_ct_t.z, c.x, c.y, c.z, c.w],
-            v: [vb.x, vb.y, vb.z, wb.x, wb.y, wb.z],
-        }
+        Self { q: [r_ct_t.x, r_ct_t.y, r_ct_t.z, c.x, c.y, c.z, c.w], v: [vb.x, vb.y, vb.z, wb.x, wb.y, wb.z] }
     }
 
     /// CoM position in T (m).

@@ -133,8 +133,7 @@ pub fn grasp_wrench(
     Ok(GraspWrench {
         point_t: data.frame_placements[end_effector].translation,
         force_t: -d * s.stiffness_n_per_m - contact.relative_velocity_t * s.damping_n_s_per_m,
-        torque_t: -theta_t * s.angular_stiffness_nm_per_rad
-            - contact.relative_rate_t * s.angular_damping_nm_s_per_rad,
+        torque_t: -theta_t * s.angular_stiffness_nm_per_rad - contact.relative_rate_t * s.angular_damping_nm_s_per_rad,
         potential_j: 0.5 * s.stiffness_n_per_m * d.norm_squared()
             + 4.0 * s.angular_stiffness_nm_per_rad * (1.0 - error.w.abs()),
     })

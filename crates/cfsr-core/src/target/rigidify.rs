@@ -45,11 +45,8 @@ pub fn rigidify(
     let body = model.frames().get(end_effector).ok_or(Error::UnknownFrame { index: end_effector })?.body;
     forward_kinematics(model, data, q)?;
     let placement = data.placements[body].inverse() * state.placement();
-    let inertia_c = SpatialInertia::from_mass_com_inertia(
-        target.mass_kg(),
-        &nalgebra::Vector3::zeros(),
-        &target.inertia_com_c(),
-    );
+    let inertia_c =
+        SpatialInertia::from_mass_com_inertia(target.mass_kg(), &nalgebra::Vector3::zeros(), &target.inertia_com_c());
     let mut stack = model.clone();
     stack.merge_inertia(body, &placement, &inertia_c)?;
     let target_frame = stack.add_frame(TARGET_FRAME, body, placement)?;
