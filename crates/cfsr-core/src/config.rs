@@ -36,10 +36,13 @@ pub fn base_placement(model: &Model, q: &[f64]) -> Result<Se3> {
     let attitude = base_rotation(q)?;
     for (k, j) in model.joints().iter().enumerate() {
         if j.kind == JointKind::Continuous {
-            let cs = model.joint_q(k, q);
-            let n = crate::math::sqrt(cs[0] * cs[0] + cs[1] * cs[1]);
-            if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-                return Err(Error::ContinuousJointNotUnit { joint: model.joint_names()[k], norm: n });
+            let n = match model.joint_q(k, q) {
+                &[c, s] => crate::math::sqrt(c * c + s * s),
+                _ => f64::NAN,
+            };
+            if !((n - 1.0).abs() <= QUATERNION_NORM_TOLERANCE) {
+                let joint = model.joint_names().get(k).copied().unwrap_or_default();
+                return Err(Error::ContinuousJointNotUnit { joint, norm: n });
             }
         }
     }

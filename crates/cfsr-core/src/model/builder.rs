@@ -174,21 +174,27 @@ impl Model {
         self.name.as_str()
     }
     /// Number of moving joints n.
+    #[inline]
     pub fn n_joints(&self) -> usize {
-        self.n_joints
+        // The `min` states the capacity invariant (the builder never exceeds it) to the
+        // optimiser, which can then drop the bounds checks of every per-body loop
+        // (docs/onboard.md#no-panic-path).
+        self.n_joints.min(MAX_JOINTS)
     }
     /// Number of bodies, base included (`n + 1`).
+    #[inline]
     pub fn n_bodies(&self) -> usize {
-        self.n_joints + 1
+        self.n_joints() + 1
     }
     /// Configuration dimension `nq` (7 + one per joint, two per continuous joint).
+    #[inline]
     pub fn nq(&self) -> usize {
-        self.nq
+        self.nq.min(crate::MAX_NQ)
     }
     /// First index of joint `k`'s entries in `q` (`k < n_joints`, else `nq`).
     #[inline]
     pub fn q_index(&self, joint: usize) -> usize {
-        if joint < self.n_joints {
+        if joint < self.n_joints() {
             self.q_index[joint]
         } else {
             self.nq
@@ -196,12 +202,17 @@ impl Model {
     }
     /// Configuration entries of joint `k` within a validated `q` (length [`Joint::nq`]).
     #[inline]
+    /// Empty for a joint past the model or a `q` too short to hold it (validation rules both
+    /// out).
     pub(crate) fn joint_q<'q>(&self, joint: usize, q: &'q [f64]) -> &'q [f64] {
-        &q[self.q_index[joint]..self.q_index[joint] + self.joints[joint].nq()]
+        let start = self.q_index(joint);
+        let len = self.joints().get(joint).map_or(0, Joint::nq);
+        q.get(start..start + len).unwrap_or(&[])
     }
     /// Velocity dimension `nv = 6 + n`.
+    #[inline]
     pub fn nv(&self) -> usize {
-        6 + self.n_joints
+        6 + self.n_joints()
     }
     /// The bodies, base first.
     pub fn bodies(&self) -> &[Body] {
@@ -213,15 +224,15 @@ impl Model {
     }
     /// The joints; joint `k` moves body `k + 1`.
     pub fn joints(&self) -> &[Joint] {
-        &self.joints[..self.n_joints]
+        &self.joints[..self.n_joints()]
     }
     /// Joint names.
     pub fn joint_names(&self) -> &[Name] {
-        &self.joint_names[..self.n_joints]
+        &self.joint_names[..self.n_joints()]
     }
     /// All frames (one per body first in creation order, then the added ones).
     pub fn frames(&self) -> &[Frame] {
-        &self.frames[..self.n_frames]
+        &self.frames[..self.n_frames.min(MAX_FRAMES)]
     }
     /// Parent body of `body`; `None` for the base or an index past the bodies.
     pub fn parent_of(&self, body: usize) -> Option<usize> {

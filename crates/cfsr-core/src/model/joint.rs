@@ -73,16 +73,18 @@ impl Joint {
             rotation: rotate_about_axis(&self.placement.rotation, &self.axis, c, s),
             translation: self.placement.translation,
         };
-        match self.kind {
-            JointKind::Revolute => {
-                let (s, c) = libm::sincos(q[0]);
+        match (self.kind, q) {
+            (JointKind::Revolute, &[theta]) => {
+                let (s, c) = libm::sincos(theta);
                 rotate(c, s)
             }
-            JointKind::Continuous => rotate(q[0], q[1]),
-            JointKind::Prismatic => Se3 {
+            (JointKind::Continuous, &[c, s]) => rotate(c, s),
+            (JointKind::Prismatic, &[x]) => Se3 {
                 rotation: self.placement.rotation,
-                translation: self.placement.translation + self.placement.rotation * (self.axis * q[0]),
+                translation: self.placement.translation + self.placement.rotation * (self.axis * x),
             },
+            // A `q` of the wrong length (ruled out by validation): the joint at its zero position.
+            _ => self.placement,
         }
     }
 
