@@ -3,11 +3,13 @@
 //! model-based controller that produces the base wrench and joint torques of each mode.
 
 mod controller;
+mod detumble;
 mod ik;
 mod target_motion;
 mod trajectory;
 
 pub use controller::{joint_angle, ArmTask, ControlOutput, Controller, Gains, GraspTask, Limits, Mode, Pd};
+pub use detumble::Detumble;
 pub use ik::{resolved_rates, IkColumns, IkWeights};
 pub use target_motion::{GraspPoint, TumblingTarget};
 pub use trajectory::{min_jerk, BaseReference, BaseTrajectory, JointTrajectory, Pose};
