@@ -266,10 +266,10 @@ impl Controller {
                 if trajectory.len() != n {
                     return Err(Error::WrongLength { what: "joint trajectory", expected: n, got: trajectory.len() });
                 }
-                for k in 0..n {
+                for (k, &rate) in v.iter().skip(6).take(n).enumerate() {
                     let (x, xd, xdd) = trajectory.sample(t, k);
                     let e = x - joint_angle(model, q, k);
-                    accel[6 + k] = xdd + self.gains.joints.kd * (xd - v[6 + k]) + self.gains.joints.kp * e;
+                    accel[6 + k] = xdd + self.gains.joints.kd * (xd - rate) + self.gains.joints.kp * e;
                     prescribed[6 + k] = true;
                     out.joint_error = out.joint_error.max(e.abs());
                 }

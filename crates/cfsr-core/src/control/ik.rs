@@ -92,7 +92,7 @@ pub fn resolved_rates(
             _ => 1.0 / weights.joints,
         };
     }
-    let error = target_t - data.frame_placements[frame].translation;
+    let error = target_t - data.frame_placements.get(frame).ok_or(Error::UnknownFrame { index: frame })?.translation;
     let x_dot = target_velocity_t + error * gain;
     let mut a = Matrix3::identity() * (weights.damping * weights.damping);
     let mut residual = x_dot;

@@ -158,10 +158,14 @@ impl JointTrajectory {
         self.n == 0
     }
 
-    /// Writes joint `k`'s `(θ, θ̇, θ̈)` at time `t`.
+    /// Writes joint `k`'s `(θ, θ̇, θ̈)` at time `t` (NaN for a joint past the trajectory).
     pub fn sample(&self, t: f64, k: usize) -> (f64, f64, f64) {
         let (s, sd, sdd) = min_jerk(t, self.t0, self.t1);
-        let d = self.end[k] - self.start[k];
-        (self.start[k] + d * s, d * sd, d * sdd)
+        let (start, end) = match (self.start.get(k), self.end.get(k)) {
+            (Some(&a), Some(&b)) if k < self.n => (a, b),
+            _ => return (f64::NAN, f64::NAN, f64::NAN),
+        };
+        let d = end - start;
+        (start + d * s, d * sd, d * sdd)
     }
 }

@@ -24,14 +24,12 @@ pub fn configuration_rate(model: &Model, q: &[f64], v: &[f64], qdot: &mut [f64])
     qdot[4] = 0.5 * (w * wy + (z * wx - x * wz));
     qdot[5] = 0.5 * (w * wz + (x * wy - y * wx));
     qdot[6] = -0.5 * (x * wx + y * wy + z * wz);
-    for (k, j) in model.joints().iter().enumerate() {
+    for (k, (j, &rate)) in model.joints().iter().zip(v.iter().skip(6)).enumerate() {
         let i = model.q_index(k);
-        let rate = v[6 + k];
-        if j.kind == JointKind::Continuous {
-            qdot[i] = -q[i + 1] * rate;
-            qdot[i + 1] = q[i] * rate;
-        } else {
-            qdot[i] = rate;
+        match (j.kind, q.get(i..i + j.nq()), qdot.get_mut(i..i + j.nq())) {
+            (JointKind::Continuous, Some(&[c, s]), Some([c_dot, s_dot])) => (*c_dot, *s_dot) = (-s * rate, c * rate),
+            (_, _, Some([x_dot])) => *x_dot = rate,
+            _ => return Err(Error::WrongLength { what: "q", expected: model.nq(), got: q.len() }),
         }
     }
     Ok(())

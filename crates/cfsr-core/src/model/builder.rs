@@ -189,7 +189,7 @@ impl Model {
     /// Configuration dimension `nq` (7 + one per joint, two per continuous joint).
     #[inline]
     pub fn nq(&self) -> usize {
-        self.nq.min(crate::MAX_NQ)
+        self.nq.clamp(7, crate::MAX_NQ)
     }
     /// First index of joint `k`'s entries in `q` (`k < n_joints`, else `nq`).
     #[inline]
@@ -242,7 +242,8 @@ impl Model {
     /// Parent of body `1 ≤ body < n_bodies` (internal loops over valid indices).
     #[inline]
     pub(crate) fn parent(&self, body: usize) -> usize {
-        self.joints[body - 1].parent
+        // Parents come before their children: always a valid body index.
+        self.joints().get(body.wrapping_sub(1)).map_or(0, |j| j.parent.min(MAX_BODIES - 1))
     }
     /// Total mass M (kg).
     pub fn total_mass(&self) -> f64 {
