@@ -1,4 +1,4 @@
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::{spatial::SpatialInertia, Error, InertiaDefect, Name, Result};
 
@@ -57,13 +57,16 @@ fn validate_inertia(i: &Matrix3<f64>) -> core::result::Result<(), InertiaDefect>
     if (i - i.transpose()).abs().max() > INERTIA_TOLERANCE * scale {
         return Err(InertiaDefect::NotSymmetric);
     }
-    let eig = SymmetricEigen::new(*i).eigenvalues;
-    if eig.iter().any(|&e| e <= 0.0) {
+    if i.cholesky().is_none() {
         return Err(InertiaDefect::NotPositiveDefinite);
     }
-    let (a, b, c) = (eig[0], eig[1], eig[2]);
-    let slack = INERTIA_TOLERANCE * (a + b + c);
-    if a + b < c - slack || a + c < b - slack || b + c < a - slack {
+    // With principal moments a, b, c: a + b >= c (each pair) exactly when every eigenvalue
+    // (a + b + c)/2 - λ of S = tr(I)/2 E - I (the mass distribution's second moment) is >= 0;
+    // within the slack, S + slack/2 E must be positive definite.
+    let trace = i.trace();
+    let slack = INERTIA_TOLERANCE * trace;
+    let second_moment = Matrix3::identity() * (0.5 * trace + 0.5 * slack) - i;
+    if second_moment.cholesky().is_none() {
         return Err(InertiaDefect::TriangleInequality);
     }
     Ok(())

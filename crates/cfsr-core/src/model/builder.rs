@@ -102,14 +102,22 @@ impl Model {
             joint.limits.lower = f64::NEG_INFINITY;
             joint.limits.upper = f64::INFINITY;
         }
-        let body_index = self.n_joints + 1;
+        let k = self.n_joints;
+        let body_index = k + 1;
         self.push_frame(bname, body_index, Se3::identity())?;
-        self.joints[self.n_joints] = joint;
-        self.joint_names[self.n_joints] = jname;
-        self.q_index[self.n_joints] = self.nq;
+        let slots = (
+            self.joints.get_mut(k),
+            self.joint_names.get_mut(k),
+            self.q_index.get_mut(k),
+            self.bodies.get_mut(body_index),
+            self.body_names.get_mut(body_index),
+        );
+        let (Some(j), Some(jn), Some(qi), Some(b), Some(bn)) = slots else {
+            // Ruled out by the capacity check above.
+            return Err(Error::CapacityExceeded { what: "joints", max: MAX_JOINTS });
+        };
+        (*j, *jn, *qi, *b, *bn) = (joint, jname, self.nq, body, bname);
         self.nq += joint.nq();
-        self.bodies[body_index] = body;
-        self.body_names[body_index] = bname;
         self.n_joints += 1;
         Ok(body_index)
     }
