@@ -67,6 +67,9 @@ pub struct Data {
     pub(crate) aba_s: [Motion; MAX_BODIES],
     pub(crate) aba_v: [Motion; MAX_BODIES],
     pub(crate) aba_a: [Motion; MAX_BODIES],
+    /// Free-coordinate block of H and its Cholesky factor (hybrid dynamics), kept here so
+    /// that no call clears a large stack buffer.
+    pub(crate) hybrid_factor: [[f64; MAX_NV]; MAX_NV],
 }
 
 impl Default for Data {
@@ -104,6 +107,7 @@ impl Data {
             aba_s: [Motion::zero(); MAX_BODIES],
             aba_v: [Motion::zero(); MAX_BODIES],
             aba_a: [Motion::zero(); MAX_BODIES],
+            hybrid_factor: [[0.0; MAX_NV]; MAX_NV],
         }
     }
 }

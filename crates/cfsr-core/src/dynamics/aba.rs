@@ -1,7 +1,7 @@
 use crate::{
     config::check_vector,
     dynamics::{base_wrench, write_public6, ExternalForces, RootMotion},
-    kinematics::{base_twist, update_base_relative_placements},
+    kinematics::{base_twist, subspace_in, update_base_relative_placements},
     Data, Error, Model, Result,
 };
 
@@ -40,7 +40,7 @@ pub fn aba<'d>(
     data.aba_c[0] = v0.cross_motion(&nub);
     for (k, joint) in joints.iter().enumerate() {
         let i = k + 1;
-        let s = data.base_relative[i].act_motion(&joint.motion_subspace());
+        let s = subspace_in(joint, &data.base_relative[i]);
         let vj = s * v[6 + k];
         let vi = data.aba_v[joint.parent] + vj;
         data.aba_s[i] = s;

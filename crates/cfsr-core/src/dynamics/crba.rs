@@ -1,6 +1,9 @@
 use nalgebra::{Dyn, MatrixView, U1};
 
-use crate::{kinematics::update_base_relative_placements, Data, Model, Result, MAX_NV};
+use crate::{
+    kinematics::{subspace_in, update_base_relative_placements},
+    Data, Model, Result, MAX_NV,
+};
 
 /// A view of the used `nv × nv` block of a [`crate::MatrixNv`].
 pub type MatrixNvView<'a> = MatrixView<'a, f64, Dyn, Dyn, U1, nalgebra::Const<MAX_NV>>;
@@ -15,14 +18,20 @@ pub type MatrixNvView<'a> = MatrixView<'a, f64, Dyn, Dyn, U1, nalgebra::Const<MA
 /// far from the reference origin as near it.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<MatrixNvView<'d>> {
     update_base_relative_placements(model, data, q)?;
-    let nv = model.nv();
+    crba_from_base_relative(model, data);
+    Ok(data.mass_matrix.generic_view((0, 0), (Dyn(model.nv()), Dyn(model.nv()))))
+}
+
+/// The CRBA of [`crba`] from the `data.base_relative` placements already computed for the
+/// configuration, into `data.mass_matrix`.
+pub(crate) fn crba_from_base_relative(model: &Model, data: &mut Data) {
     data.composite_inertias[0] = model.bodies()[0].inertia;
     for (i, b) in model.bodies().iter().enumerate().skip(1) {
         data.composite_inertias[i] = b.inertia.act(&data.base_relative[i]);
     }
     let joints = model.joints();
     for (k, joint) in joints.iter().enumerate() {
-        data.base_columns[6 + k] = data.base_relative[k + 1].act_motion(&joint.motion_subspace());
+        data.base_columns[6 + k] = subspace_in(joint, &data.base_relative[k + 1]);
     }
     for (k, joint) in joints.iter().enumerate().rev() {
         let child = data.composite_inertias[k + 1];
@@ -59,5 +68,4 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<MatrixNv
             h[(3 + r, 3 + c)] = ic0.inertia_origin[(r, c)];
         }
     }
-    Ok(data.mass_matrix.generic_view((0, 0), (Dyn(nv), Dyn(nv))))
 }

@@ -1,6 +1,7 @@
 use crate::{
     config::check_vector,
-    dynamics::{crba, rnea, ExternalForces, RootMotion},
+    dynamics::{crba::crba_from_base_relative, rnea, ExternalForces, RootMotion},
+    kinematics::compose_base_relative,
     Data, Error, Model, Result, MAX_NV,
 };
 
@@ -34,8 +35,10 @@ pub fn hybrid_dynamics(
     let zero = [0.0; MAX_NV];
     let mut b = [0.0; MAX_NV];
     b[..nv].copy_from_slice(rnea(model, data, q, v, &zero[..nv], root, fext)?);
-    crba(model, data, q)?;
-    let h = &data.mass_matrix;
+    // The RNEA validated q and left its joint placements: the CRBA reuses them.
+    compose_base_relative(model, data);
+    crba_from_base_relative(model, data);
+    let (h, m) = (&data.mass_matrix, &mut data.hybrid_factor);
     // Free coordinates, compacted: H_FF a_F = tau_F − b_F − H_FP a_P.
     let mut free = [0usize; MAX_NV];
     let mut n_free = 0;
@@ -47,7 +50,6 @@ pub fn hybrid_dynamics(
     for k in (0..nv).filter(|&k| prescribed[k]) {
         a[k] = accel[k];
     }
-    let mut m = [[0.0; MAX_NV]; MAX_NV];
     let mut rhs = [0.0; MAX_NV];
     for (r, &i) in free[..n_free].iter().enumerate() {
         rhs[r] = tau[i] - b[i] - (0..nv).filter(|&k| prescribed[k]).map(|k| h[(i, k)] * a[k]).sum::<f64>();
@@ -55,7 +57,7 @@ pub fn hybrid_dynamics(
             m[r][c] = h[(i, j)];
         }
     }
-    cholesky_solve(&mut m, n_free, &mut rhs)?;
+    cholesky_solve(m, n_free, &mut rhs)?;
     for (r, &i) in free[..n_free].iter().enumerate() {
         a[i] = rhs[r];
     }

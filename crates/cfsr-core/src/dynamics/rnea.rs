@@ -1,7 +1,7 @@
 use crate::{
     config::check_vector,
     dynamics::{write_public6, ExternalForces, RootMotion},
-    kinematics::{base_twist, update_joint_placements},
+    kinematics::{base_twist, cross_joint_motion, update_joint_placements},
     Data, Model, Result,
 };
 
@@ -66,7 +66,7 @@ fn rnea_impl<'d>(
         let x = &data.joint_placements[i];
         let vj = joint.motion(v[6 + k]);
         let vi = x.act_inv_motion(&data.velocities[joint.parent]) + vj;
-        let mut ai = x.act_inv_motion(&data.accelerations[joint.parent]) + vi.cross_motion(&vj);
+        let mut ai = x.act_inv_motion(&data.accelerations[joint.parent]) + cross_joint_motion(joint, &vi, v[6 + k]);
         if let Some(a) = a {
             ai += joint.motion(a[6 + k]);
         }

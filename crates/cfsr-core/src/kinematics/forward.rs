@@ -29,11 +29,18 @@ pub(crate) fn update_joint_placements(model: &Model, data: &mut Data, q: &[f64])
 /// wherever the base is). Returns the base placement.
 pub(crate) fn update_base_relative_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
     let base = update_joint_placements(model, data, q)?;
+    compose_base_relative(model, data);
+    Ok(base)
+}
+
+/// Fills `data.base_relative` from the `data.joint_placements` already computed for the
+/// configuration (by [`update_joint_placements`]): algorithms run back to back on one `q`
+/// share that pass.
+pub(crate) fn compose_base_relative(model: &Model, data: &mut Data) {
     data.base_relative[0] = Se3::identity();
     for (k, joint) in model.joints().iter().enumerate() {
         data.base_relative[k + 1] = data.base_relative[joint.parent] * data.joint_placements[k + 1];
     }
-    Ok(base)
 }
 
 /// Validates `q` and fills `data.joint_placements` and `data.placements` (docs/model.md#forward-kinematics).
@@ -70,7 +77,8 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
         let x = &data.joint_placements[i];
         let vj = joint.motion(v[6 + k]);
         let vi = x.act_inv_motion(&data.velocities[joint.parent]) + vj;
-        data.accelerations[i] = x.act_inv_motion(&data.accelerations[joint.parent]) + vi.cross_motion(&vj);
+        data.accelerations[i] =
+            x.act_inv_motion(&data.accelerations[joint.parent]) + super::cross_joint_motion(joint, &vi, v[6 + k]);
         data.velocities[i] = vi;
     }
     Ok(())

@@ -1,7 +1,7 @@
 use nalgebra::Vector3;
 
 use crate::{
-    kinematics::forward_kinematics,
+    kinematics::{forward_kinematics, subspace_in},
     spatial::{Motion, Se3},
     Data, Error, Matrix6xNv, Model, Result,
 };
@@ -27,7 +27,7 @@ pub fn compute_jacobian_columns(model: &Model, data: &mut Data, q: &[f64]) -> Re
         data.jacobian_columns[3 + k] = Motion::new(axis, base.translation.cross(&axis));
     }
     for (k, joint) in model.joints().iter().enumerate() {
-        data.jacobian_columns[6 + k] = data.placements[k + 1].act_motion(&joint.motion_subspace());
+        data.jacobian_columns[6 + k] = subspace_in(joint, &data.placements[k + 1]);
     }
     Ok(())
 }

@@ -6,6 +6,7 @@ mod euler;
 mod forward;
 mod frame;
 mod jacobian;
+mod subspace;
 
 pub use com::{center_of_mass, com_jacobian};
 pub use euler::{
@@ -16,4 +17,5 @@ pub use forward::{forward_kinematics, forward_kinematics_velocity};
 pub use frame::{frame_acceleration_drift, frame_velocity};
 pub use jacobian::{body_com_jacobian, compute_jacobian_columns, frame_jacobian, ReferenceFrame};
 
-pub(crate) use forward::{base_twist, update_base_relative_placements, update_joint_placements};
+pub(crate) use forward::{base_twist, compose_base_relative, update_base_relative_placements, update_joint_placements};
+pub(crate) use subspace::{cross_joint_motion, subspace_in};

@@ -342,12 +342,19 @@ impl Environment {
         Ok(ctx)
     }
 
-    /// Every model's force (N) at body `i`'s CoM and moment (N m) about it, T components.
-    fn body_wrenches(&self, ctx: &Context, model: &Model, data: &Data, i: usize) -> [(Vector3<f64>, Vector3<f64>); 5] {
+    /// Every model's force (N) at body `i`'s CoM `com` (m, T components) and moment (N m) about it, T components.
+    fn body_wrenches(
+        &self,
+        ctx: &Context,
+        model: &Model,
+        data: &Data,
+        i: usize,
+        com: &Vector3<f64>,
+    ) -> [(Vector3<f64>, Vector3<f64>); 5] {
         let zero = Vector3::zeros();
         let body = &model.bodies()[i];
         let placement = &data.placements[i];
-        let com = placement.act_point(&body.com());
+        let com = *com;
         let m = body.mass();
         let mut w = [(zero, zero); 5];
         w[Disturbance::RelativeGravity as usize].0 = match self.relative_gravity {
@@ -356,9 +363,12 @@ impl Environment {
             RelativeGravity::Nonlinear => differential_gravity(ctx.mu, &ctx.r_t_t, &com) * m,
         };
         if self.gravity_gradient {
-            let inertia = placement.rotation * body.inertia_com() * placement.rotation.transpose();
+            // In body axes, r × (R I Rᵀ r) = R (r_b × (I r_b)) with r_b = Rᵀ r: no 3×3 sandwich
+            // (equal to rounding, ~1e-16 relative).
             let at = if self.relative_gravity == RelativeGravity::Linear { ctx.r_t_t } else { ctx.r_t_t + com };
-            w[Disturbance::GravityGradient as usize].1 = gravity_gradient_torque(ctx.mu, &at, &inertia);
+            let at_b = placement.rotation.tr_mul(&at);
+            w[Disturbance::GravityGradient as usize].1 =
+                placement.rotation * gravity_gradient_torque(ctx.mu, &at_b, &body.inertia_com());
         }
         if self.j2 {
             let r_eci = ctx.target.position_eci + ctx.target.lvlh_to_eci * com;
@@ -396,8 +406,9 @@ impl Environment {
         let system_com = first_moment / total_mass;
         let mut out = Disturbances { force_t: [Vector3::zeros(); 5], torque_about_com_t: [Vector3::zeros(); 5] };
         for (i, body) in model.bodies().iter().enumerate() {
-            let arm = data.placements[i].act_point(&body.com()) - system_com;
-            for (k, (f, tau)) in self.body_wrenches(&ctx, model, data, i).iter().enumerate() {
+            let com = data.placements[i].act_point(&body.com());
+            let arm = com - system_com;
+            for (k, (f, tau)) in self.body_wrenches(&ctx, model, data, i, &com).iter().enumerate() {
                 out.force_t[k] += f;
                 out.torque_about_com_t[k] += tau + arm.cross(f);
             }
@@ -442,11 +453,11 @@ impl ForceProvider for Environment {
         let ctx = self.context(data, t, v)?;
         for (i, body) in model.bodies().iter().enumerate() {
             let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
-            for (f, tau) in self.body_wrenches(&ctx, model, data, i) {
+            let com = data.placements[i].act_point(&body.com());
+            for (f, tau) in self.body_wrenches(&ctx, model, data, i, &com) {
                 force += f;
                 torque += tau;
             }
-            let com = data.placements[i].act_point(&body.com());
             fext.add_in_reference_frame(model, data, i, &com, &force, &torque)?;
         }
         Ok(RootMotion::rotating(ctx.target.omega, ctx.target.omega_dot))

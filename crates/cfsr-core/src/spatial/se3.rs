@@ -60,6 +60,21 @@ impl Se3 {
         Motion { linear: self.rotation * m.linear + self.translation.cross(&w), angular: w }
     }
 
+    /// The pure rotation `[a; 0]` (rad/s, B coordinates) in A coordinates: [`Se3::act_motion`]
+    /// without the products by the zero linear part (a revolute joint's motion subspace).
+    #[inline]
+    pub fn act_angular(&self, a: &Vector3<f64>) -> Motion {
+        let w = self.rotation * a;
+        Motion { linear: self.translation.cross(&w), angular: w }
+    }
+
+    /// The pure translation `[0; a]` (m/s, B coordinates) in A coordinates: [`Se3::act_motion`]
+    /// without the products by the zero angular part (a prismatic joint's motion subspace).
+    #[inline]
+    pub fn act_linear(&self, a: &Vector3<f64>) -> Motion {
+        Motion { linear: self.rotation * a, angular: Vector3::zeros() }
+    }
+
     /// A motion given in A coordinates, in B coordinates (`X(R_ABᵀ, r) m`, docs/model.md#spatial-algebra).
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
