@@ -11,6 +11,7 @@ pub mod eval;
 pub mod input;
 pub mod inspect;
 pub mod mcap_log;
+pub mod mesh;
 pub mod mission;
 pub mod output_file;
 pub mod plot;

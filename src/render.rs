@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use cfsr_core::{config, kinematics::forward_kinematics, robots::default_servicer, spatial::Se3, Data, Model};
 use cfsr_viz::{
-    end_effector_frame, mesh_file, robot_scene, Camera, Image, Renderer, RobotVisuals, SceneOptions, Shape, View,
-    Visual, VizError, DEFAULT_FOV_Y,
+    end_effector_frame, robot_scene, Camera, Image, Renderer, RobotVisuals, SceneOptions, Shape, TriMesh, View, Visual,
+    VizError, DEFAULT_FOV_Y,
 };
 use nalgebra::Vector3;
 
@@ -65,7 +65,7 @@ impl RenderRobot {
 }
 
 /// The shapes of URDF links: each link's `<visual>` elements; where one of them cannot be
-/// drawn (a mesh that is missing, unreadable or not STL/OBJ — e.g. Collada `.dae`), the link's
+/// drawn (a mesh that is missing, unreadable or not Collada/STL/OBJ: [`crate::mesh`]), the link's
 /// `<collision>` elements instead; where those cannot be drawn either, nothing, so that a
 /// body left without any shape gets the capsules derived from its model
 /// ([`cfsr_viz::derived_shapes`]). Meshes are resolved by [`urdf::package_path`] (set
@@ -133,11 +133,10 @@ fn shape(g: &Geometry, base_dir: Option<&Path>) -> Result<Shape, RenderError> {
         Geometry::Sphere { radius } => Shape::Sphere { radius: positive(*radius, "radius")? },
         Geometry::Mesh { filename, scale } => {
             let path = urdf::package_path(filename, base_dir, &[])?;
-            if !mesh_file::is_supported_mesh(&path) {
-                return Err(RenderError::UnsupportedMesh { filename: filename.clone() });
-            }
-            let mesh = mesh_file::load_mesh(&path, &Vector3::from(*scale))?;
-            Shape::Mesh(std::sync::Arc::new(mesh))
+            let mesh = crate::mesh::load_triangles(&path, *scale)?;
+            Shape::Mesh(std::sync::Arc::new(TriMesh {
+                triangles: mesh.corners_m().map(|c| c.map(Vector3::from)).collect(),
+            }))
         }
     })
 }
@@ -365,7 +364,7 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
-    /// A link whose visual mesh is Collada falls back to its STL collision mesh; a link whose
+    /// A link whose visual mesh is missing falls back to its collision mesh; a link whose
     /// meshes are all missing is drawn from its model, with a note each.
     #[test]
     fn mesh_fallbacks() {

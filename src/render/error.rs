@@ -5,6 +5,7 @@ use std::fmt;
 
 use cfsr_viz::VizError;
 
+use crate::mesh::MeshError;
 use crate::urdf::UrdfError;
 
 /// Why a robot, a shape or a configuration could not be prepared for drawing.
@@ -23,11 +24,8 @@ pub enum RenderError {
         /// The value.
         value: f64,
     },
-    /// A mesh in a format other than STL or OBJ.
-    UnsupportedMesh {
-        /// The mesh's URDF file name.
-        filename: String,
-    },
+    /// A mesh file could not be read or parsed.
+    Mesh(MeshError),
     /// Degrees given with a full `q` (they apply to joint positions only).
     DegreesOnFullQ,
     /// A configuration of neither `nq` nor one-per-joint numbers.
@@ -55,7 +53,7 @@ impl fmt::Display for RenderError {
             Self::Viz(e) => write!(f, "{e}"),
             Self::Urdf(e) => write!(f, "{e}"),
             Self::NotPositive { what, value } => write!(f, "{what} {value} is not positive"),
-            Self::UnsupportedMesh { filename } => write!(f, "mesh `{filename}` is not STL or OBJ"),
+            Self::Mesh(e) => write!(f, "{e}"),
             Self::DegreesOnFullQ => {
                 f.write_str("degrees apply to joint positions only (give one number per joint), not to a full q")
             }
@@ -73,6 +71,7 @@ impl std::error::Error for RenderError {
             Self::Core(e) => Some(e),
             Self::Viz(e) => Some(e),
             Self::Urdf(e) => Some(e),
+            Self::Mesh(e) => Some(e),
             _ => None,
         }
     }
@@ -89,6 +88,13 @@ impl From<VizError> for RenderError {
     /// The renderer refused the shapes.
     fn from(e: VizError) -> Self {
         Self::Viz(e)
+    }
+}
+
+impl From<MeshError> for RenderError {
+    /// A mesh file failed.
+    fn from(e: MeshError) -> Self {
+        Self::Mesh(e)
     }
 }
 

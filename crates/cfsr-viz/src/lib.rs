@@ -32,7 +32,6 @@ mod error;
 pub mod figure4;
 mod gpu;
 mod image;
-pub mod mesh_file;
 mod robot;
 mod scene;
 mod shape;
