@@ -150,13 +150,13 @@ impl Mission {
     }
 
     /// The mode named by the schedule at time `t` (`mode_override` replaces the schedule).
-    pub(super) fn mode_name(&self, t: f64, mode_override: Option<&str>) -> String {
+    pub(super) fn mode_name<'a>(&'a self, t: f64, mode_override: Option<&'a str>) -> &'a str {
         if let Some(m) = mode_override {
-            return m.to_owned();
+            return m;
         }
-        let mut name = self.scenario.mode.initial.clone();
+        let mut name = self.scenario.mode.initial.as_str();
         for s in self.scenario.mode.switches.iter().filter(|s| s.t <= t) {
-            name = s.mode.clone();
+            name = &s.mode;
         }
         name
     }

@@ -12,7 +12,7 @@ use crate::core::{
     integrate::ForceProvider,
     kinematics::forward_kinematics,
     orbit::Environment,
-    Data, Model,
+    Data, Model, MAX_JOINTS, MAX_NQ, MAX_NV,
 };
 use crate::sim::{Simulator, Stop};
 
@@ -86,6 +86,17 @@ fn base_pose(q: &[f64]) -> Result<Pose, crate::core::Error> {
     Ok(Pose { r_bt_t: Vector3::new(q[0], q[1], q[2]), q_tb })
 }
 
+/// The metrics of a run of `steps` steps starting in `mode`, its series reserved in full so
+/// that no step allocates (docs/performance.md#allocations).
+fn new_metrics(mission: &Mission, mode: &str, steps: usize) -> Metrics {
+    let mut metrics = Metrics::new(mission.model(), mode, mission.scenario.propulsion.isp);
+    let series = &mut metrics.series;
+    for s in [&mut series.t, &mut series.ee_error_m, &mut series.base_displacement_m, &mut series.base_force_n] {
+        s.reserve(steps + 1);
+    }
+    metrics
+}
+
 /// Checks a mode name against [`MODE_NAMES`].
 fn check_mode(name: &str) -> Result<(), MissionError> {
     if MODE_NAMES.contains(&name) {
@@ -129,9 +140,9 @@ impl MissionRun {
         let joints0 = (0..model.n_joints()).map(|k| joint_angle(model, q0, k)).collect();
         let mut data = Box::new(Data::new());
         let reach_from = mission.end_effector_position(&mut data, q0)?;
-        let mode = mission.mode_name(0.0, mode_override);
+        let mode = mission.mode_name(0.0, mode_override).to_owned();
         let hold = base_pose(q0)?;
-        let metrics = Metrics::new(model, &mode, mission.scenario.propulsion.isp);
+        let metrics = new_metrics(&mission, &mode, steps);
         Ok(Self {
             mode_override: mode_override.map(str::to_owned),
             sim,
@@ -208,7 +219,7 @@ impl MissionRun {
             // Nothing recorded yet: the run starts in the new mode.
             let mission = &self.mission;
             let start = mission.mode_name(0.0, mode);
-            self.metrics = Metrics::new(mission.model(), &start, mission.scenario.propulsion.isp);
+            self.metrics = new_metrics(mission, start, self.steps);
         }
         Ok(())
     }
@@ -236,7 +247,7 @@ impl MissionRun {
         let (q, v) = (self.sim.q(), self.sim.v());
         let now = mission.mode_name(t, self.mode_override.as_deref());
         if now != self.mode {
-            self.mode = now;
+            self.mode = now.to_owned();
             self.hold = base_pose(q)?;
         }
         let arm = &mission.scenario.arm;
@@ -246,21 +257,22 @@ impl MissionRun {
         }
         let controller = mission.controller(t, &self.mode, self.hold, self.reach_from, &self.joints0)?;
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
-        let zero = vec![0.0; model.n_joints()];
+        let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let data = &mut self.data;
-        let mut out = controller.compute(model, data, provider, t, q, v, &zero)?;
+        let mut out = controller.compute(model, data, provider, t, q, v, zero)?;
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
         }
         // The arm's reaction on the base, from the RNEA of the accelerations just commanded.
-        let accel = data.ddq.as_slice()[..model.nv()].to_vec();
+        let accel = data.ddq;
         let mut fext = ExternalForces::zero();
         forward_kinematics(model, data, q)?;
         let root = match provider {
             Some(p) => p.forces(model, data, t, v, &mut fext)?,
             None => RootMotion::INERTIAL,
         };
-        let arm_reaction_b = arm_reaction_on_base(model, data, q, v, &accel, &root, Some(&fext))?;
+        let arm_reaction_b =
+            arm_reaction_on_base(model, data, q, v, &accel.as_slice()[..model.nv()], &root, Some(&fext))?;
         let end_effector_t = mission.end_effector_position(data, q)?;
         let grasp_point_t = mission.target().grasp_point(t).position_t;
         let reference = controller.base_reference(t);
@@ -295,12 +307,16 @@ impl MissionRun {
         };
         let model = self.mission.model();
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
-        let zero = vec![0.0; model.n_joints()];
+        let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let control_data = &mut self.control_data;
         let t = self.sim.t();
-        let (q0, v0) = (self.sim.q().to_vec(), self.sim.v().to_vec());
+        // The state before the step, on the stack (no allocation per step).
+        let (mut q0_buf, mut v0_buf) = ([0.0; MAX_NQ], [0.0; MAX_NV]);
+        let (q0, v0) = (&mut q0_buf[..model.nq()], &mut v0_buf[..model.nv()]);
+        q0.copy_from_slice(self.sim.q());
+        v0.copy_from_slice(self.sim.v());
         let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
-            let out = e.controller.compute(model, control_data, provider, t, q, v, &zero)?;
+            let out = e.controller.compute(model, control_data, provider, t, q, v, zero)?;
             tau.copy_from_slice(&out.tau[..tau.len()]);
             match hook.as_mut() {
                 Some(h) => h(t, q, v, tau),
@@ -311,7 +327,7 @@ impl MissionRun {
         let finite = self.sim.q().iter().chain(self.sim.v()).all(|x| x.is_finite());
         if let Some(cause) = divergence(self.sim.q(), self.sim.v()).filter(|_| finite) {
             let t_s = self.sim.t();
-            self.sim.reset(&q0, &v0, t)?;
+            self.sim.reset(q0, v0, t)?;
             return Err(MissionError::Diverged { t_s, cause });
         }
         if let Some(env) = self.environment.as_mut() {
@@ -319,7 +335,7 @@ impl MissionRun {
         }
         if !finite {
             self.stop = Some(Stop::NonFinite);
-            return Ok(self.sim.reset(&q0, &v0, t)?);
+            return Ok(self.sim.reset(q0, v0, t)?);
         }
         self.step += 1;
         Ok(())
