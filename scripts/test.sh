@@ -78,8 +78,8 @@ rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/cfsr-* target/publish-check
 CARGO_TARGET_DIR=target/publish-check cargo publish --workspace --dry-run --allow-dirty --locked
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
-step "benchmarks compile (run them with: cargo bench --bench dynamics / --bench simulation)"
-cargo bench --bench dynamics --bench simulation --locked --no-run
+step "benchmarks compile (run them with: cargo bench --bench dynamics / --bench simulation / --bench mission)"
+cargo bench --bench dynamics --bench simulation --bench mission --locked --no-run
 
 step "docs: links and anchors in README and docs/ resolve, source citations of docs/ resolve, no compiled or oversized tracked files"
 .venv/bin/python tests/docs/check_docs.py
