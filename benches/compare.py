@@ -13,11 +13,12 @@ Reads
 and prints Markdown tables: for the "dynamics" suite the fixed-model
 benchmarks against Pinocchio with their ratio targets and the ABA chain-length
 sweep, plus a least-squares line ns = intercept + slope * n for each side of
-the sweep; for the "simulation" suite the RK4 step against MuJoCo's mj_step.
+the sweep; for the "simulation" suite the RK4 step against MuJoCo's mj_step; for
+the "mission" suite one mission step and the built-in run's real-time factor.
 Missing entries are shown as "—".
 
 Usage: python benches/compare.py [--criterion DIR] [--pinocchio FILE] [--mujoco FILE]
-                                 [--suites "dynamics simulation"]
+                                 [--suites "dynamics simulation mission"]
 """
 
 import argparse
@@ -27,12 +28,16 @@ from pathlib import Path
 
 MODELS = ["ur5", "panda"]
 # Algorithm -> maximum accepted cfsr/Pinocchio time ratio.
-TARGETS = {"aba": 0.5, "crba": 0.7, "rnea": 0.5}
+TARGETS = {"aba": 0.3, "crba": 0.5, "rnea": 0.35}
 CHAIN_LENGTHS = range(1, 31)
 # cfsr criterion id -> (MuJoCo harness id, maximum accepted cfsr/MuJoCo time ratio).
 MUJOCO_TARGETS = {"rk4_step/ur5_env": ("mj_step_rk4/ur5", 0.3)}
 MUJOCO_RANDOM_STATES = "mj_step_rk4/ur5_random_states"
-SUITES = ("dynamics", "simulation")
+SUITES = ("dynamics", "simulation", "mission")
+# Simulated duration (s) of the built-in scenario the mission benchmarks fly, and the
+# real-time factor targeted for the run with its MCAP log.
+MISSION_DURATION_S = 150.0
+MISSION_TARGET_REAL_TIME = 1000.0
 MISSING = "—"
 
 
@@ -148,6 +153,26 @@ def print_simulation(cfsr_results: dict[str, float], mujoco: dict) -> None:
           f"{fmt_ns(mj_results.get(MUJOCO_RANDOM_STATES))} ns")
 
 
+def print_mission(cfsr_results: dict[str, float]) -> None:
+    """The mission benchmarks: one step, and the whole built-in run without and with its log."""
+    print("Built-in scenario (150 s at 50 Hz, controlled-floating capture, orbital environment), one core:\n")
+    print("| benchmark | cfsr | real-time factor | target |")
+    print("|---|---:|---:|---:|")
+    step = cfsr_results.get("mission/step")
+    print(f"| mission/step | {MISSING if step is None else f'{step / 1e3:.1f} µs'} | — | — |")
+    for bench_id, target in (("mission/run", None), ("mission/run_mcap", MISSION_TARGET_REAL_TIME)):
+        ns = cfsr_results.get(bench_id)
+        factor = None if ns is None else MISSION_DURATION_S / (ns * 1e-9)
+        time_cell = MISSING if ns is None else f"{ns / 1e6:.1f} ms"
+        if target is None:
+            factor_cell, target_cell = (MISSING if factor is None else f"{factor:.0f}×"), "—"
+        else:
+            met = factor is not None and factor >= target
+            factor_cell = MISSING if factor is None else f"{factor:.0f}× ({'met' if met else 'not met'})"
+            target_cell = f"≥ {target:.0f}×"
+        print(f"| {bench_id} | {time_cell} | {factor_cell} | {target_cell} |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--criterion", type=Path, default=Path("target/criterion"),
@@ -170,6 +195,8 @@ def main() -> None:
             print()
         if suite == "dynamics":
             print_dynamics(cfsr_results, load_reference(args.pinocchio, "benches/pinocchio/run.sh"))
+        elif suite == "mission":
+            print_mission(cfsr_results)
         else:
             print_simulation(cfsr_results, load_reference(args.mujoco, "benches/mujoco/run.sh"))
 

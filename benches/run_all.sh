@@ -4,12 +4,17 @@
 # docs/benchmarks.md (the tables with the command, machine, rustc version and date). Suites:
 #   dynamics    Pinocchio C++ harness, then `cargo bench --bench dynamics` (aba/crba/rnea, chain sweep)
 #   simulation  MuJoCo mj_step RK4 harness, then `cargo bench --bench simulation` (rk4_step/ur5_env)
+#   mission     `cargo bench --bench mission` (one mission step, the built-in run without and with its log)
+#   python      builds and installs the crates/cfsr-py wheel into .venv, then tests/python/bench_forward_dynamics.py
+#               (Robot.forward_dynamics against pin.aba, per call and batched)
+#   wasm        tests/wasm/bench.sh (ABA in Node's WebAssembly against native)
 #
-# Environment: BENCH_SUITES   suites to run, space-separated (default "dynamics simulation");
+# Environment: BENCH_SUITES   suites to run, space-separated (default "dynamics simulation mission
+#                             python wasm");
 #              BENCH_TARGET_DIR  cargo target dir of the native build (default target/native).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-suites="${BENCH_SUITES:-dynamics simulation}"
+suites="${BENCH_SUITES:-dynamics simulation mission python wasm}"
 target_dir="${BENCH_TARGET_DIR:-target/native}"
 # Builds `cargo bench --bench $1` and prints the path of its executable. Same code-generation
 # footing as the Pinocchio side (-march=native); a separate target dir keeps the portable build
@@ -22,12 +27,19 @@ exes = [m["executable"] for m in map(json.loads, sys.stdin)
         if m.get("reason") == "compiler-artifact" and m.get("executable") and "bench" in m["target"]["kind"]]
 print(exes[-1])'
 }
-declare -A reference=([dynamics]=benches/pinocchio/run.sh [simulation]=benches/mujoco/run.sh)
+# Reference harness of each criterion suite (`true`: none); python and wasm are scripts of their own.
+declare -A reference=([dynamics]=benches/pinocchio/run.sh [simulation]=benches/mujoco/run.sh [mission]=true)
+declare -A script=([python]=tests/python/bench_forward_dynamics.py [wasm]=tests/wasm/bench.sh)
+rust_suites=""
 for suite in $suites; do
-  [[ -n "${reference[$suite]:-}" ]] \
-    || { echo "run_all.sh: error: unknown suite '$suite' in BENCH_SUITES (dynamics, simulation)" >&2; exit 1; }
+  if [[ -n "${reference[$suite]:-}" ]]; then
+    rust_suites="$rust_suites $suite"
+  elif [[ -z "${script[$suite]:-}" ]]; then
+    echo "run_all.sh: error: unknown suite '$suite' in BENCH_SUITES (dynamics, simulation, mission, python, wasm)" >&2
+    exit 1
+  fi
 done
-for suite in $suites; do
+for suite in $rust_suites; do
   # Build first and then run that executable (what `cargo bench` does) so that the reference and
   # cfsr timings run back to back, with no rebuild in between. Criterion writes under
   # $CARGO_TARGET_DIR/criterion.
@@ -35,6 +47,21 @@ for suite in $suites; do
   "${reference[$suite]}"
   CARGO_TARGET_DIR="$target_dir" "$exe" --bench
 done
-.venv/bin/python benches/compare.py --criterion "$target_dir/criterion" --suites "$suites" | tee target/bench-table.md
+.venv/bin/python benches/compare.py --criterion "$target_dir/criterion" --suites "$rust_suites" > target/bench-table.md
+for suite in $suites; do
+  case "$suite" in
+    python)
+      # The current sources as a release wheel (maturin, as tests/packaging/check_wheel.sh).
+      wheels="$(mktemp -d)"
+      (cd crates/cfsr-py && ../../.venv/bin/maturin build --release --locked --quiet --out "$wheels")
+      .venv/bin/pip install --quiet --force-reinstall --no-deps "$wheels"/*.whl
+      rm -rf "$wheels"
+      { echo; echo "Python (\`Robot.forward_dynamics\` against \`pin.aba\`; target ≤ 0.35× per call):"; echo
+        .venv/bin/python tests/python/bench_forward_dynamics.py; } >> target/bench-table.md ;;
+    wasm)
+      { echo; echo "WebAssembly (Node) against native, ABA per call:"; echo; tests/wasm/bench.sh; } >> target/bench-table.md ;;
+  esac
+done
+cat target/bench-table.md
 command="benches/run_all.sh"; [[ -n "${BENCH_SUITES:-}" ]] && command="BENCH_SUITES=\"$suites\" $command"
 .venv/bin/python benches/write_page.py target/bench-table.md "$command"
