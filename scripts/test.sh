@@ -44,7 +44,7 @@ target/release/cfsr figure4 -o target/figure4-check.png
 
 step "missions: cfsr run (default controlled-floating capture) + MCAP read back with the Python mcap package; cfsr compare-modes"
 target/release/cfsr run --quiet --mcap target/cfsr_run.mcap --summary target/cfsr_run_summary.json
-CFSR_MCAP="$PWD/target/cfsr_run.mcap" .venv/bin/python -m pytest -q tests/mission/check_mcap.py
+CFSR_MCAP="$PWD/target/cfsr_run.mcap" CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/mission/check_mcap.py
 target/release/cfsr compare-modes --plot target/compare_modes.svg
 
 step "CLI reliability: closed pipes and full disks, SIGINT/SIGTERM/SIGKILL during runs, output path rules, run limits, streaming eval (docs/reliability.md)"

@@ -16,7 +16,10 @@ use cfsr::{
         config::random_configuration, kinematics::forward_kinematics, robots::default_servicer, spatial::Se3, Data,
         Error, Model,
     },
-    mcap_log::{Markers, McapLog, TargetPose, LVLH_FRAME, MARKERS_TOPIC, SCENE_TOPIC, TARGET_FRAME, TF_TOPIC},
+    mcap_log::{
+        ArrowScale, LogSetup, Markers, McapLog, TargetPose, LVLH_FRAME, MARKERS_TOPIC, SCENE_TOPIC, TARGET_FRAME,
+        TF_TOPIC,
+    },
     sim::Simulator,
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
@@ -25,6 +28,21 @@ use serde_json::{json, Value};
 const DT: f64 = 0.01;
 const STEPS: usize = 40;
 const TOL_M: f64 = 1e-9;
+/// Log time of t = 0: 2000-01-01T12:00:00Z (J2000), 946 728 000 s after 1970-01-01T00:00:00Z.
+const EPOCH_NS: u64 = 946_728_000_000_000_000;
+
+/// A log setup at [`EPOCH_NS`] with a target of `size_m` and no attached inputs but a scenario
+/// text.
+fn setup(size_m: [f64; 3]) -> LogSetup<'static> {
+    LogSetup {
+        epoch_unix_ns: EPOCH_NS,
+        target_size_m: size_m,
+        arrow_scale: ArrowScale { force_n_per_m: 10.0, torque_nm_per_m: 2.0 },
+        scenario_toml: "name = \"test\"\n",
+        scenario_name: "test",
+        urdf: None,
+    }
+}
 
 fn temp_path(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("cfsr_{name}_{}.mcap", std::process::id()))
@@ -53,8 +71,7 @@ fn write_run(path: &Path, model: &Model) -> Vec<Vec<f64>> {
     random_configuration(model, 7, &mut q0).unwrap();
     q0[..3].copy_from_slice(&[1.5, -2.0, 0.75]);
     sim.reset(&q0, &vec![0.0; model.nv()], 0.0).unwrap();
-    let mut log = McapLog::create(path, model, [1.0, 1.2, 1.4]).unwrap();
-    let mut trail = Vec::new();
+    let mut log = McapLog::create(path, model, &setup([1.0, 1.2, 1.4])).unwrap();
     let ee = model.frame_index("end_effector").unwrap();
     let mut data = Box::new(Data::new());
     let mut logged = Vec::new();
@@ -64,8 +81,11 @@ fn write_run(path: &Path, model: &Model) -> Vec<Vec<f64>> {
         log.log_json("/state", t, &json!({ "t": t, "q": sim.q(), "v": sim.v() })).unwrap();
         if k % 10 == 0 {
             forward_kinematics(model, &mut data, sim.q()).unwrap();
-            trail.push(<[f64; 3]>::from(data.frame_placements[ee].translation));
-            let markers = Markers { grasp_point_L: Some([3.4, -0.5, 0.25]), trail_L: &trail };
+            let markers = Markers {
+                grasp_point_L: Some([3.4, -0.5, 0.25]),
+                end_effector_L: Some(data.frame_placements[ee].translation.into()),
+                ..Markers::default()
+            };
             log.log_markers(t, &markers).unwrap();
         }
         logged.push(sim.q().to_vec());
@@ -114,7 +134,10 @@ fn logged_run_reads_back_with_complete_frame_tree() {
     // Summary: schemas, encodings, topics, counts per channel.
     let summary = mcap::Summary::read(&bytes).unwrap().expect("summary section");
     let by_topic: BTreeMap<&str, _> = summary.channels.values().map(|c| (c.topic.as_str(), c.clone())).collect();
-    assert_eq!(by_topic.keys().copied().collect::<Vec<_>>(), ["/markers", "/scene", "/state", "/tf"]);
+    assert_eq!(
+        by_topic.keys().copied().collect::<Vec<_>>(),
+        ["/arrows", "/markers", "/scene", "/state", "/tf", "/trail"]
+    );
     let expect_schema = [
         (TF_TOPIC, "foxglove.FrameTransforms"),
         (SCENE_TOPIC, "foxglove.SceneUpdate"),
@@ -132,7 +155,7 @@ fn logged_run_reads_back_with_complete_frame_tree() {
     let count = |topic: &str| stats.channel_message_counts[&by_topic[topic].id];
     assert_eq!((count(TF_TOPIC), count("/state"), count(SCENE_TOPIC), count(MARKERS_TOPIC)), (40, 40, 1, 4));
     assert!(stats.chunk_count >= 1 && !summary.chunk_indexes.is_empty(), "chunked and indexed");
-    assert_eq!(stats.message_end_time, ((STEPS - 1) as f64 * DT * 1e9).round() as u64);
+    assert_eq!(stats.message_end_time, EPOCH_NS + ((STEPS - 1) as f64 * DT * 1e9).round() as u64);
 
     // Messages: every transform message is a complete tree matching the forward kinematics.
     let mut scene_frames = Vec::new();
@@ -165,7 +188,7 @@ fn logged_run_reads_back_with_complete_frame_tree() {
     let ee = model.frame_index("end_effector").unwrap();
     let mut worst = (0.0f64, 0.0f64);
     for (k, (log_time, msg)) in tf_messages.iter().enumerate() {
-        assert_eq!(*log_time, (k as f64 * DT * 1e9).round() as u64);
+        assert_eq!(*log_time, EPOCH_NS + (k as f64 * DT * 1e9).round() as u64);
         let mut tree = HashMap::new();
         for tf in msg["transforms"].as_array().unwrap() {
             let child = tf["child_frame_id"].as_str().unwrap().to_owned();
@@ -211,7 +234,7 @@ fn log_dropped_without_finish_is_a_valid_file() {
     let model = default_servicer().unwrap();
     let path = temp_path("mcap_dropped");
     let result = (|| -> Result<(), Box<dyn std::error::Error>> {
-        let mut log = McapLog::create(&path, &model, [1.0, 1.0, 1.0])?;
+        let mut log = McapLog::create(&path, &model, &setup([1.0, 1.0, 1.0]))?;
         let mut q = vec![0.0; model.nq()];
         cfsr::core::config::neutral(&model, &mut q)?;
         for k in 0..5 {
@@ -242,13 +265,13 @@ fn log_dropped_without_finish_is_a_valid_file() {
 fn bad_inputs_are_rejected_with_precise_messages() {
     let mut model = default_servicer().unwrap();
     let dir = temp_path("no_such_dir");
-    let err = McapLog::create(&dir.join("x.mcap"), &model, [1.0; 3]).err().unwrap().to_string();
+    let err = McapLog::create(&dir.join("x.mcap"), &model, &setup([1.0; 3])).err().unwrap().to_string();
     assert!(err.contains("x.mcap"), "{err}");
     let path = temp_path("mcap_bad");
-    let err = McapLog::create(&path, &model, [1.0, 0.0, 1.0]).err().unwrap().to_string();
+    let err = McapLog::create(&path, &model, &setup([1.0, 0.0, 1.0])).err().unwrap().to_string();
     assert!(err.contains("target size"), "{err}");
 
-    let mut log = McapLog::create(&path, &model, [1.0; 3]).unwrap();
+    let mut log = McapLog::create(&path, &model, &setup([1.0; 3])).unwrap();
     let err = log.log_json("/tf", 0.0, &json!({})).unwrap_err().to_string();
     assert!(err.contains("reserved"), "{err}");
     let err = log.log_json("/state", -1.0, &json!({})).unwrap_err().to_string();
@@ -256,7 +279,7 @@ fn bad_inputs_are_rejected_with_precise_messages() {
     drop(log);
 
     model.add_frame(TARGET_FRAME, 0, Se3::identity()).unwrap();
-    let err = McapLog::create(&path, &model, [1.0; 3]).err().unwrap().to_string();
+    let err = McapLog::create(&path, &model, &setup([1.0; 3])).err().unwrap().to_string();
     assert!(err.contains("frame `target`"), "{err}");
     std::fs::remove_file(&path).unwrap();
 }

@@ -212,8 +212,62 @@ pub struct LinePrimitive {
     pub indices: Vec<u32>,
 }
 
-/// A list the schema requires but cfsr never fills (deletions, arrows, triangles, texts,
-/// models): always serialises as `[]`.
+/// `foxglove.ArrowPrimitive`: an arrow from `pose.position` along the pose's local +x axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ArrowPrimitive {
+    /// Tail position and orientation (the arrow points along local +x).
+    pub pose: Pose,
+    /// Shaft length (m).
+    pub shaft_length: f64,
+    /// Shaft diameter (m).
+    pub shaft_diameter: f64,
+    /// Head length (m).
+    pub head_length: f64,
+    /// Head diameter (m).
+    pub head_diameter: f64,
+    /// Colour.
+    pub color: Color,
+}
+
+/// `foxglove.ModelPrimitive` with embedded data (JSON: base64 text).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelPrimitive {
+    /// Origin of the model in the entity frame.
+    pub pose: Pose,
+    /// Scale along the model axes.
+    pub scale: Vector3,
+    /// Colour used when `override_color`.
+    pub color: Color,
+    /// Whether `color` replaces the model's own materials.
+    pub override_color: bool,
+    /// URL of the model (empty: `data` is embedded).
+    pub url: String,
+    /// Media type of `data` (`model/stl`, `model/obj`, `model/gltf-binary`).
+    pub media_type: String,
+    /// The model file, base64-encoded.
+    pub data: String,
+}
+
+/// The standard base64 encoding (RFC 4648, with padding) of `bytes`, as JSON carries `bytes`.
+pub fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for (k, shift) in [18, 12, 6, 0].into_iter().enumerate() {
+            if k <= chunk.len() {
+                out.push(ALPHABET[(n >> shift) as usize & 63] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// A list the schema requires but cfsr never fills (deletions, triangles, texts): always
+/// serialises as `[]`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EmptyList;
 
@@ -239,8 +293,8 @@ pub struct SceneEntity {
     pub frame_locked: bool,
     /// Extra key/value information shown by Foxglove.
     pub metadata: Vec<KeyValuePair>,
-    /// Arrow primitives (none).
-    pub arrows: EmptyList,
+    /// Arrow primitives.
+    pub arrows: Vec<ArrowPrimitive>,
     /// Cube primitives.
     pub cubes: Vec<CubePrimitive>,
     /// Sphere primitives.
@@ -253,8 +307,8 @@ pub struct SceneEntity {
     pub triangles: EmptyList,
     /// Text primitives (none).
     pub texts: EmptyList,
-    /// Model primitives (none).
-    pub models: EmptyList,
+    /// Model primitives.
+    pub models: Vec<ModelPrimitive>,
 }
 
 impl SceneEntity {
@@ -267,14 +321,14 @@ impl SceneEntity {
             lifetime: Duration::default(),
             frame_locked: true,
             metadata: Vec::new(),
-            arrows: EmptyList,
+            arrows: Vec::new(),
             cubes: Vec::new(),
             spheres: Vec::new(),
             cylinders: Vec::new(),
             lines: Vec::new(),
             triangles: EmptyList,
             texts: EmptyList,
-            models: EmptyList,
+            models: Vec::new(),
         }
     }
 }
@@ -299,6 +353,16 @@ mod tests {
         let h = std::f64::consts::FRAC_1_SQRT_2;
         assert!((q.x).abs() < 1e-15 && (q.y).abs() < 1e-15);
         assert!((q.z.abs() - h).abs() < 1e-15 && (q.w.abs() - h).abs() < 1e-15 && q.z * q.w > 0.0);
+    }
+
+    #[test]
+    fn base64_matches_rfc_4648_test_vectors() {
+        let vectors =
+            [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foob", "Zm9vYg=="), ("fooba", "Zm9vYmE=")];
+        for (plain, encoded) in vectors {
+            assert_eq!(base64(plain.as_bytes()), encoded, "{plain}");
+        }
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
     }
 
     #[test]

@@ -1,14 +1,20 @@
-//! MCAP log writer for Foxglove: a 3-D view of the servicer and its target plus numeric topics.
+//! MCAP log writer for Foxglove: a 3-D view of the servicer and its target plus numeric topics,
+//! with what reproduces the run (docs/foxglove.md).
 //!
-//! Channels (schema encoding `jsonschema`, message encoding `json`, chunked and indexed,
-//! uncompressed):
+//! Channels (schema encoding `jsonschema`, message encoding `json`; chunked, indexed and
+//! zstd-compressed natively, uncompressed in the wasm32 build):
 //!
 //! | topic | schema | content |
 //! |---|---|---|
 //! | [`TF_TOPIC`] `/tf` | `foxglove.FrameTransforms` | every [`McapLog::log_frames`] call: `lvlh → base body`, `parent body → child body` for every joint, `body → each operational frame` (e.g. `end_effector`, `arm_mount`), `lvlh → target` |
-//! | [`SCENE_TOPIC`] `/scene` | `foxglove.SceneUpdate` | once, at t = 0: the body primitives (frame-locked, one entity per body in the body's frame, see [`scene`]) and the target box in `target` |
-//! | [`MARKERS_TOPIC`] `/markers` | `foxglove.SceneUpdate` | [`McapLog::log_markers`]: grasp point sphere, end-effector trail (in `lvlh`) |
+//! | [`SCENE_TOPIC`] `/scene` | `foxglove.SceneUpdate` | once, at t = 0: one frame-locked entity per body in the body's frame — the URDF's visuals (meshes as embedded `ModelPrimitive`s, [`visuals`]) or the inertia shapes ([`scene`]) — and the target box in `target` |
+//! | [`MARKERS_TOPIC`] `/markers` | `foxglove.SceneUpdate` | [`McapLog::log_markers`]: grasp point sphere, end-effector trail since the last keyframe (in `lvlh`, [`markers`]) |
+//! | [`TRAIL_TOPIC`] `/trail` | `foxglove.SceneUpdate` | every [`markers::KEYFRAME_EVERY`] steps: the end-effector trail from the start |
+//! | [`ARROWS_TOPIC`] `/arrows` | `foxglove.SceneUpdate` | [`McapLog::log_markers`]: commanded base force and torque, the arm's reaction on the base (in the base frame, at its origin) |
 //! | any other, e.g. `/state` | `cfsr.<topic>`, inferred from the first value | [`McapLog::log_json`] |
+//!
+//! The metadata record `cfsr` and the attachments (scenario TOML, URDF, meshes) are described
+//! in [`provenance`].
 //!
 //! Frames: [`LVLH_FRAME`] is the root (the reference frame of the simulation,
 //! docs/model.md#frames: the target's LVLH/Hill frame, or the inertial frame without an orbit); body frames
@@ -17,9 +23,9 @@
 //! origin in parent axes, m; rotation: child axes → parent axes), so every frame reaches
 //! `lvlh`.
 //!
-//! Time: the simulation time `t` (s, ≥ 0) is the log time and the message timestamps in
-//! nanoseconds since the log origin, `round(t · 10⁹)` (Foxglove shows t = 0 as the Unix
-//! epoch).
+//! Time: simulation time `t` (s, ≥ 0) is logged at the epoch plus `t`: log time, publish time
+//! and every message timestamp are `epoch + round(t · 10⁹)` nanoseconds since
+//! 1970-01-01T00:00:00Z ([`LogSetup::epoch_unix_ns`], scenario key `orbit.epoch`, [`epoch`]).
 //!
 //! The file is written as `.NAME.partial` next to its final path and renamed into place when
 //! finished ([`crate::output_file`]). A log that is dropped without [`McapLog::finish`] — a
@@ -28,11 +34,16 @@
 //! to disk, so a process killed outright leaves a `.partial` file readable up to the last
 //! flush (`docs/reliability.md#recovering-a-killed-log`).
 
+pub mod epoch;
 pub mod foxglove;
+pub mod markers;
+pub mod provenance;
 pub mod scene;
 pub mod schemas;
+pub mod visuals;
 
 use std::{
+    borrow::Cow,
     collections::{hash_map::Entry, BTreeMap, HashMap},
     fmt,
     fs::File,
@@ -43,7 +54,8 @@ use std::{
 use serde::Serialize;
 
 use crate::core::{kinematics::forward_kinematics, spatial::Se3, Data, Model};
-use foxglove::{Color, FrameTransform, FrameTransforms, LinePrimitive, Pose, SceneEntity, SceneUpdate, Time, Vector3};
+use foxglove::{FrameTransform, FrameTransforms, SceneUpdate, Time};
+pub use markers::{ArrowScale, BaseWrench, Markers};
 
 /// Root frame: the simulation's reference frame (LVLH with an orbit).
 pub const LVLH_FRAME: &str = "lvlh";
@@ -53,21 +65,14 @@ pub const TARGET_FRAME: &str = "target";
 pub const TF_TOPIC: &str = "/tf";
 /// Topic of the static scene (bodies, target).
 pub const SCENE_TOPIC: &str = "/scene";
-/// Topic of the markers (grasp point, end-effector trail).
+/// Topic of the per-step markers (grasp point, recent end-effector trail).
 pub const MARKERS_TOPIC: &str = "/markers";
-
-/// Entity id of the grasp-point sphere on [`MARKERS_TOPIC`].
-pub const GRASP_ENTITY_ID: &str = "grasp_point";
-/// Entity id of the end-effector trail on [`MARKERS_TOPIC`].
-pub const TRAIL_ENTITY_ID: &str = "end_effector_trail";
-/// Diameter of the grasp-point sphere (m).
-const GRASP_DIAMETER: f64 = 0.06;
-/// Colour of the grasp point (red).
-const GRASP_COLOR: Color = Color { r: 0.9, g: 0.1, b: 0.1, a: 1.0 };
-/// Colour of the end-effector trail (green).
-const TRAIL_COLOR: Color = Color { r: 0.2, g: 0.8, b: 0.3, a: 1.0 };
-/// Trail thickness (screen pixels).
-const TRAIL_THICKNESS_PX: f64 = 2.0;
+/// Topic of the end-effector trail keyframes.
+pub const TRAIL_TOPIC: &str = "/trail";
+/// Topic of the wrench arrows on the base.
+pub const ARROWS_TOPIC: &str = "/arrows";
+/// The topics of the 3-D view (not available to [`McapLog::log_json`]).
+const SCENE_TOPICS: [&str; 5] = [TF_TOPIC, SCENE_TOPIC, MARKERS_TOPIC, TRAIL_TOPIC, ARROWS_TOPIC];
 
 /// Pose of the target in the reference (LVLH) frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,15 +98,22 @@ impl TargetPose {
     }
 }
 
-/// Markers drawn in the `lvlh` frame by [`McapLog::log_markers`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[allow(non_snake_case)]
-pub struct Markers<'a> {
-    /// Grasp point on the target, LVLH (m); `None` draws none.
-    pub grasp_point_L: Option<[f64; 3]>,
-    /// End-effector positions so far, LVLH (m), oldest first; drawn as one line strip that
-    /// replaces the previous one (pass a decimated trail: the whole strip is written each call).
-    pub trail_L: &'a [[f64; 3]],
+/// What a log needs besides the model: its time base, the target, the arrow scales and the
+/// run's inputs (attached to the file).
+#[derive(Clone, Debug)]
+pub struct LogSetup<'a> {
+    /// Nanoseconds from 1970-01-01T00:00:00Z to t = 0 ([`epoch::parse_epoch_unix_ns`]).
+    pub epoch_unix_ns: u64,
+    /// Edge lengths of the target box along the target axes (m), finite and > 0.
+    pub target_size_m: [f64; 3],
+    /// Lengths of the wrench arrows.
+    pub arrow_scale: ArrowScale,
+    /// The scenario as TOML (attached as [`provenance::SCENARIO_ATTACHMENT`]).
+    pub scenario_toml: &'a str,
+    /// Free-text name of the run (metadata `scenario_name`).
+    pub scenario_name: &'a str,
+    /// The URDF the model was loaded from (visuals, attachment); `None` for the built-in robot.
+    pub urdf: Option<&'a Path>,
 }
 
 /// Why writing the log failed.
@@ -124,6 +136,8 @@ pub enum McapLogError {
     Invalid(String),
     /// The output path (a link, a device, or its temporary file cannot be created).
     Output(crate::output_file::OutputError),
+    /// The epoch (`orbit.epoch`) is not a UTC instant the log accepts.
+    Epoch(epoch::EpochError),
 }
 
 impl fmt::Display for McapLogError {
@@ -135,6 +149,7 @@ impl fmt::Display for McapLogError {
             McapLogError::Model(e) => write!(f, "MCAP log: {e}"),
             McapLogError::Invalid(m) => write!(f, "MCAP log: {m}"),
             McapLogError::Output(e) => write!(f, "MCAP log: {e}"),
+            McapLogError::Epoch(e) => write!(f, "MCAP log: orbit.epoch: {e}"),
         }
     }
 }
@@ -148,6 +163,7 @@ impl std::error::Error for McapLogError {
             McapLogError::Model(e) => Some(e),
             McapLogError::Invalid(_) => None,
             McapLogError::Output(e) => Some(e),
+            McapLogError::Epoch(e) => Some(e),
         }
     }
 }
@@ -161,6 +177,12 @@ impl From<mcap::McapError> for McapLogError {
 impl From<serde_json::Error> for McapLogError {
     fn from(e: serde_json::Error) -> Self {
         McapLogError::Json(e)
+    }
+}
+
+impl From<epoch::EpochError> for McapLogError {
+    fn from(e: epoch::EpochError) -> Self {
+        McapLogError::Epoch(e)
     }
 }
 
@@ -216,32 +238,57 @@ pub struct McapLog {
     model: Box<Model>,
     data: Box<Data>,
     edges: Vec<Edge>,
+    epoch_unix_ns: u64,
+    arrow_scale: ArrowScale,
+    trail: markers::Trail,
     tf: Channel,
     scene: Channel,
     markers: Channel,
+    trail_channel: Channel,
+    arrows: Channel,
     json: HashMap<String, Channel>,
 }
 
+/// Chunk compression: zstd natively, none for wasm32 (the zstd C library does not build there).
+#[cfg(not(target_arch = "wasm32"))]
+const COMPRESSION: Option<mcap::Compression> = Some(mcap::Compression::Zstd);
+/// Chunk compression: zstd natively, none for wasm32 (the zstd C library does not build there).
+#[cfg(target_arch = "wasm32")]
+const COMPRESSION: Option<mcap::Compression> = None;
+
 impl McapLog {
     /// Creates the file for `path` (written as `.NAME.partial`, renamed to `path` by
-    /// [`McapLog::finish`]; a link or non-regular file at `path` is an error) and writes the schemas, the channels and the
-    /// scene (body primitives of `model`, target box of edges `target_size_m`, m, along the
-    /// target axes) at t = 0. Fails if a body or frame of the model is named `lvlh` or
-    /// `target`, or the target size is not finite and positive.
-    pub fn create(path: &Path, model: &Model, target_size_m: [f64; 3]) -> Result<Self, McapLogError> {
-        if !target_size_m.iter().all(|s| s.is_finite() && *s > 0.0) {
-            return Err(McapLogError::Invalid(format!("target size {target_size_m:?} m must be finite and > 0")));
+    /// [`McapLog::finish`]; a link or non-regular file at `path` is an error) and writes the
+    /// metadata record, the attachments, the schemas, the channels and the scene (the body
+    /// visuals of the URDF where it has them, else inertia shapes; the target box) at t = 0.
+    /// Fails if a body or frame of the model is named `lvlh` or `target`, or the target size
+    /// or an arrow scale is not finite and positive.
+    pub fn create(path: &Path, model: &Model, setup: &LogSetup<'_>) -> Result<Self, McapLogError> {
+        let size = setup.target_size_m;
+        if !size.iter().all(|s| s.is_finite() && *s > 0.0) {
+            return Err(McapLogError::Invalid(format!("target size {size:?} m must be finite and > 0")));
+        }
+        let scale = setup.arrow_scale;
+        if !([scale.force_n_per_m, scale.torque_nm_per_m].iter().all(|s| s.is_finite() && *s > 0.0)) {
+            return Err(McapLogError::Invalid(format!("arrow scale {scale:?} must be finite and > 0")));
         }
         let edges = frame_tree(model)?;
+        let (bodies, meshes) =
+            scene::body_entities_with_visuals(model, setup.urdf, Time::from_nanos(setup.epoch_unix_ns));
         let (file, partial) = crate::output_file::create_partial(path).map_err(McapLogError::Output)?;
         let options = mcap::WriteOptions::new()
-            .compression(None)
+            .compression(COMPRESSION)
             .profile("")
             .library(concat!("cfsr ", env!("CARGO_PKG_VERSION")));
         let mut writer = options.create(BufWriter::new(file))?;
+        let (attachments, not_attached) = provenance::attachments(setup.scenario_toml, setup.urdf, &meshes);
+        write_provenance(&mut writer, setup, &attachments, &not_attached)?;
+        let scene_schema = schemas::scene_update();
         let tf = add_channel(&mut writer, TF_TOPIC, schemas::FRAME_TRANSFORMS, &schemas::frame_transforms())?;
-        let scene = add_channel(&mut writer, SCENE_TOPIC, schemas::SCENE_UPDATE, &schemas::scene_update())?;
-        let markers = add_channel(&mut writer, MARKERS_TOPIC, schemas::SCENE_UPDATE, &schemas::scene_update())?;
+        let scene = add_channel(&mut writer, SCENE_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let markers = add_channel(&mut writer, MARKERS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let trail_channel = add_channel(&mut writer, TRAIL_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let arrows = add_channel(&mut writer, ARROWS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
         let mut log = McapLog {
             writer: Some(writer),
             path: path.to_owned(),
@@ -249,17 +296,27 @@ impl McapLog {
             model: Box::new(model.clone()),
             data: Box::new(Data::new()),
             edges,
+            epoch_unix_ns: setup.epoch_unix_ns,
+            arrow_scale: scale,
+            trail: markers::Trail::default(),
             tf,
             scene,
             markers,
+            trail_channel,
+            arrows,
             json: HashMap::new(),
         };
-        let t0 = Time::from_nanos(0);
-        let mut entities = scene::body_entities(model, t0);
-        entities.push(scene::target_entity(TARGET_FRAME, target_size_m, t0));
+        let t0 = Time::from_nanos(setup.epoch_unix_ns);
+        let mut entities = bodies;
+        entities.push(scene::target_entity(TARGET_FRAME, size, t0));
         let update = SceneUpdate { deletions: foxglove::EmptyList, entities };
-        write(&mut log.writer, &mut log.scene, 0, &update)?;
+        write(&mut log.writer, &mut log.scene, setup.epoch_unix_ns, &update)?;
         Ok(log)
+    }
+
+    /// Log time (ns since 1970) of simulation time `t` (s): the epoch plus [`log_time_ns`].
+    fn stamp_ns(&self, t: f64) -> Result<u64, McapLogError> {
+        Ok(self.epoch_unix_ns + log_time_ns(t)?)
     }
 
     /// The log file.
@@ -272,7 +329,7 @@ impl McapLog {
     /// `parent body → child body` (parent-relative placements of the forward kinematics),
     /// `body → operational frame`, `lvlh → target`.
     pub fn log_frames(&mut self, t: f64, q: &[f64], target: &TargetPose) -> Result<(), McapLogError> {
-        let ns = log_time_ns(t)?;
+        let ns = self.stamp_ns(t)?;
         let lvlh_target = target.placement()?;
         forward_kinematics(&self.model, &mut self.data, q)?;
         let stamp = Time::from_nanos(ns);
@@ -296,57 +353,49 @@ impl McapLog {
     /// ([`schemas::infer`]); later values should keep its shape. Non-finite numbers are
     /// written as `null`. The topics of the 3-D view are reserved.
     pub fn log_json<T: Serialize>(&mut self, topic: &str, t: f64, value: &T) -> Result<(), McapLogError> {
-        let ns = log_time_ns(t)?;
-        if topic.is_empty() || [TF_TOPIC, SCENE_TOPIC, MARKERS_TOPIC].contains(&topic) {
+        let ns = self.stamp_ns(t)?;
+        if topic.is_empty() || SCENE_TOPICS.contains(&topic) {
             return Err(McapLogError::Invalid(format!("topic `{topic}` is empty or reserved for the 3-D view")));
         }
-        let json = serde_json::to_value(value)?;
         let channel = match self.json.entry(topic.to_owned()) {
             Entry::Occupied(e) => e.into_mut(),
             Entry::Vacant(e) => {
                 let name = format!("cfsr.{}", topic.trim_start_matches('/').replace('/', "."));
-                e.insert(add_channel(writer(&mut self.writer)?, topic, &name, &schemas::infer(&json))?)
+                let schema = schemas::infer(&serde_json::to_value(value)?);
+                e.insert(add_channel(writer(&mut self.writer)?, topic, &name, &schema)?)
             }
         };
-        write(&mut self.writer, channel, ns, &json)
+        write(&mut self.writer, channel, ns, value)
     }
 
-    /// Writes the markers (grasp point sphere, end-effector trail line strip) as one
-    /// `foxglove.SceneUpdate` on [`MARKERS_TOPIC`] at time `t` (s), in `lvlh`; each entity
-    /// replaces the previous one of its id.
-    pub fn log_markers(&mut self, t: f64, markers: &Markers<'_>) -> Result<(), McapLogError> {
-        let ns = log_time_ns(t)?;
+    /// Writes the markers of one step at time `t` (s): on [`MARKERS_TOPIC`] the grasp point
+    /// and the end-effector trail since the last keyframe (in `lvlh`), on [`TRAIL_TOPIC`] the
+    /// whole trail when a keyframe is due, on [`ARROWS_TOPIC`] the wrench arrows (in the base
+    /// frame). Each entity replaces the previous one of its id.
+    pub fn log_markers(&mut self, t: f64, m: &Markers) -> Result<(), McapLogError> {
+        let ns = self.stamp_ns(t)?;
         let stamp = Time::from_nanos(ns);
         let mut entities = Vec::new();
-        if let Some(p) = markers.grasp_point_L {
-            check_finite("grasp point", &p)?;
-            let mut e = SceneEntity::new(stamp, LVLH_FRAME, GRASP_ENTITY_ID);
-            let d = GRASP_DIAMETER;
-            e.spheres.push(foxglove::SpherePrimitive {
-                pose: Pose::at(p.into()),
-                size: Vector3 { x: d, y: d, z: d },
-                color: GRASP_COLOR,
-            });
-            entities.push(e);
+        if let Some(p) = m.grasp_point_L {
+            entities.push(markers::grasp_entity(stamp, LVLH_FRAME, p)?);
         }
-        if !markers.trail_L.is_empty() {
-            for p in markers.trail_L {
-                check_finite("trail point", p)?;
+        if let Some(p) = m.end_effector_L {
+            check_finite("end-effector position", &p)?;
+            if let Some(keyframe) = self.trail.push(p) {
+                let e = markers::trail_entity(stamp, LVLH_FRAME, markers::TRAIL_ENTITY_ID, keyframe);
+                let update = SceneUpdate { deletions: foxglove::EmptyList, entities: vec![e] };
+                write(&mut self.writer, &mut self.trail_channel, ns, &update)?;
             }
-            let mut e = SceneEntity::new(stamp, LVLH_FRAME, TRAIL_ENTITY_ID);
-            e.lines.push(LinePrimitive {
-                line_type: 0,
-                pose: Pose::at(Vector3 { x: 0.0, y: 0.0, z: 0.0 }),
-                thickness: TRAIL_THICKNESS_PX,
-                scale_invariant: true,
-                points: markers.trail_L.iter().map(|&p| p.into()).collect(),
-                color: TRAIL_COLOR,
-                colors: Vec::new(),
-                indices: Vec::new(),
-            });
-            entities.push(e);
+            let recent = self.trail.recent();
+            entities.push(markers::trail_entity(stamp, LVLH_FRAME, markers::TRAIL_RECENT_ENTITY_ID, recent));
         }
-        write(&mut self.writer, &mut self.markers, ns, &SceneUpdate { deletions: foxglove::EmptyList, entities })
+        write(&mut self.writer, &mut self.markers, ns, &SceneUpdate { deletions: foxglove::EmptyList, entities })?;
+        if m.commanded_B.is_some() || m.arm_reaction_B.is_some() {
+            let base = self.model.body_names()[0].to_string();
+            let entities = markers::arrow_entities(stamp, &base, m, &self.arrow_scale)?;
+            write(&mut self.writer, &mut self.arrows, ns, &SceneUpdate { deletions: foxglove::EmptyList, entities })?;
+        }
+        Ok(())
     }
 
     /// Closes the current chunk and flushes it to the operating system, so that a reader of
@@ -392,6 +441,38 @@ type Writer = mcap::Writer<BufWriter<File>>;
 
 fn writer(w: &mut Option<Writer>) -> Result<&mut Writer, McapLogError> {
     w.as_mut().ok_or_else(|| McapLogError::Invalid("the log is already finished".into()))
+}
+
+/// Writes the metadata record and the attachments at the start of the file.
+fn write_provenance(
+    w: &mut Writer,
+    setup: &LogSetup<'_>,
+    attachments: &[provenance::Attachment],
+    not_attached: &[String],
+) -> Result<(), McapLogError> {
+    let urdf = setup.urdf.map_or_else(|| "built-in".to_owned(), |p| p.display().to_string());
+    let entries = [
+        ("cfsr_version", env!("CARGO_PKG_VERSION").to_owned()),
+        ("command_line", provenance::command_line()),
+        ("scenario_name", setup.scenario_name.to_owned()),
+        ("epoch_unix_ns", setup.epoch_unix_ns.to_string()),
+        ("robot_urdf", urdf),
+        ("arrow_force_n_per_m", setup.arrow_scale.force_n_per_m.to_string()),
+        ("arrow_torque_nm_per_m", setup.arrow_scale.torque_nm_per_m.to_string()),
+        ("not_attached", not_attached.join("\n")),
+    ];
+    let metadata: BTreeMap<String, String> = entries.into_iter().map(|(k, v)| (k.to_owned(), v)).collect();
+    w.write_metadata(&mcap::records::Metadata { name: provenance::METADATA_NAME.into(), metadata })?;
+    for a in attachments {
+        w.attach(&mcap::Attachment {
+            log_time: setup.epoch_unix_ns,
+            create_time: setup.epoch_unix_ns,
+            name: a.name.clone(),
+            media_type: a.media_type.into(),
+            data: Cow::Borrowed(&a.data),
+        })?;
+    }
+    Ok(())
 }
 
 /// Adds a JSON channel on `topic` with the JSON Schema `schema` named `name`.

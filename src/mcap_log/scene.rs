@@ -1,5 +1,7 @@
 //! The static 3-D scene: one frame-locked entity per body (in the body's own frame) and one
-//! for the target (in the `target` frame), built from the model's mass properties.
+//! for the target (in the `target` frame). A body whose URDF visuals all convert is drawn from
+//! them ([`super::visuals`]: meshes as embedded models); any other body from the model's mass
+//! properties:
 //!
 //! * Base: its inertia-equivalent box ([`crate::core::model::inertia_box`], the box the PNG
 //!   renderer and the browser draw too: edges `a = √(6 (I_yy + I_zz − I_xx) / m)` and
@@ -11,12 +13,15 @@
 //!   the cylinder's axis), and a sphere at the CoM.
 //! * Target: a box of the given size centred at the `target` frame origin.
 
+use std::path::Path;
+
 use nalgebra::{UnitQuaternion, Vector3 as NVector3};
 
 use super::foxglove::{
     Color, CubePrimitive, CylinderPrimitive, KeyValuePair, Pose, Quaternion, SceneEntity, SpherePrimitive, Time,
     Vector3,
 };
+use super::visuals::{body_visuals, MeshFile};
 use crate::core::{
     model::{inertia_box, link_radius_m, MIN_LINK_RADIUS_M},
     Body, Model,
@@ -76,10 +81,25 @@ pub fn body_entity_id(name: &str) -> String {
     format!("body/{name}")
 }
 
-/// The frame-locked entities of every body, each in the body's own frame.
+/// The frame-locked entities of every body, each in the body's own frame, from the mass
+/// properties.
 pub fn body_entities(model: &Model, timestamp: Time) -> Vec<SceneEntity> {
+    body_entities_with_visuals(model, None, timestamp).0
+}
+
+/// The frame-locked entities of every body, each in the body's own frame, and the mesh files
+/// they embed. `urdf`: the file `model` was loaded from (its visuals), `None` for a model
+/// without one.
+pub fn body_entities_with_visuals(
+    model: &Model,
+    urdf: Option<&Path>,
+    timestamp: Time,
+) -> (Vec<SceneEntity>, Vec<MeshFile>) {
     let names = model.body_names();
-    model
+    let links = urdf.and_then(|p| crate::urdf::load_file_with_geometry(p).ok()).map(|(_, l)| l).unwrap_or_default();
+    let dir = urdf.and_then(Path::parent);
+    let mut meshes = Vec::new();
+    let entities = model
         .bodies()
         .iter()
         .enumerate()
@@ -87,6 +107,12 @@ pub fn body_entities(model: &Model, timestamp: Time) -> Vec<SceneEntity> {
             let name = names[i].as_str();
             let mut e = SceneEntity::new(timestamp, name, &body_entity_id(name));
             e.metadata = mass_metadata(body);
+            let color = if i == 0 { BASE_COLOR } else { LINK_COLOR };
+            if let Some(v) = body_visuals(&links, i, dir, color) {
+                meshes.extend(v.meshes.iter().cloned());
+                v.fill(&mut e);
+                return e;
+            }
             let com = body.com();
             if i == 0 {
                 if let Some(bx) = inertia_box(body) {
@@ -112,7 +138,8 @@ pub fn body_entities(model: &Model, timestamp: Time) -> Vec<SceneEntity> {
             }
             e
         })
-        .collect()
+        .collect();
+    (entities, meshes)
 }
 
 /// Entity id of the target box.

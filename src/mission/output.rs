@@ -7,21 +7,23 @@ use std::time::{Duration, Instant};
 use serde_json::json;
 
 use super::{Mission, MissionError, RunObserver, Scenario, Series, StepSample, Summary, MODE_NAMES};
-use crate::mcap_log::{Markers, McapLog, McapLogError, TargetPose};
-use crate::plot::{Figure, Panel, Series as PlotSeries};
+use crate::mcap_log::{ArrowScale, BaseWrench, LogSetup, Markers, McapLog, McapLogError, TargetPose};
 
-/// Logs one sample: frames, markers (grasp point, end-effector trail) and numeric topics.
-fn log_sample(log: &mut McapLog, s: &StepSample, trail: &mut Vec<[f64; 3]>) -> Result<(), McapLogError> {
+/// Logs one sample: frames, markers (grasp point, end-effector trail, wrench arrows) and
+/// numeric topics.
+fn log_sample(log: &mut McapLog, s: &StepSample) -> Result<(), McapLogError> {
     let qt = s.target_attitude.coords;
     log.log_frames(s.t, s.q, &TargetPose { r_TL_L: [0.0; 3], q_TL_xyzw: [qt.x, qt.y, qt.z, qt.w] })?;
-    trail.push(s.end_effector_t.into());
-    if trail.len() > 400 {
-        // Keep the trail bounded: drop every other point.
-        *trail = trail.iter().step_by(2).copied().collect();
-    }
-    log.log_markers(s.t, &Markers { grasp_point_L: Some(s.grasp_point_t.into()), trail_L: trail })?;
     let nv = s.v.len();
     let c = s.control;
+    let wrench = |w: &[f64]| BaseWrench { force_B_n: [w[0], w[1], w[2]], torque_B_nm: [w[3], w[4], w[5]] };
+    let markers = Markers {
+        grasp_point_L: Some(s.grasp_point_t.into()),
+        end_effector_L: Some(s.end_effector_t.into()),
+        commanded_B: Some(wrench(&c.tau[..6])),
+        arm_reaction_B: Some(wrench(&s.arm_reaction_b)),
+    };
+    log.log_markers(s.t, &markers)?;
     log.log_json("/state", s.t, &json!({ "t": s.t, "mode": s.mode, "q": s.q, "v": s.v }))?;
     log.log_json(
         "/wrench",
@@ -52,7 +54,6 @@ const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
 /// flushes the log every [`FLUSH_INTERVAL`].
 struct Logger<'a> {
     log: McapLog,
-    trail: Vec<[f64; 3]>,
     flushed: Instant,
     inner: &'a mut dyn RunObserver,
 }
@@ -71,7 +72,18 @@ impl RunObserver for Logger<'_> {
     /// The caller's sample callback, then the sample into the log.
     fn sample(&mut self, s: &StepSample) -> Result<(), MissionError> {
         self.inner.sample(s)?;
-        Ok(log_sample(&mut self.log, s, &mut self.trail)?)
+        Ok(log_sample(&mut self.log, s)?)
+    }
+}
+
+/// Force (N) and torque (N m) drawn 1 m long without a limit in the scenario.
+const DEFAULT_ARROW_SCALE: ArrowScale = ArrowScale { force_n_per_m: 20.0, torque_nm_per_m: 5.0 };
+
+/// Arrow lengths of a run: the base force and torque limits are drawn 1 m long.
+fn arrow_scale(limits: &super::LimitsSpec) -> ArrowScale {
+    ArrowScale {
+        force_n_per_m: limits.base_force.unwrap_or(DEFAULT_ARROW_SCALE.force_n_per_m),
+        torque_nm_per_m: limits.base_torque.unwrap_or(DEFAULT_ARROW_SCALE.torque_nm_per_m),
     }
 }
 
@@ -86,8 +98,18 @@ pub fn run_logged(
     observer: &mut dyn RunObserver,
 ) -> Result<(Summary, Series), MissionError> {
     let mission = Mission::new(scenario)?;
-    let log = McapLog::create(mcap, mission.model(), scenario.target.size)?;
-    let mut logger = Logger { log, trail: Vec::new(), flushed: Instant::now(), inner: observer };
+    let toml = scenario.to_toml();
+    let setup = LogSetup {
+        epoch_unix_ns: crate::mcap_log::epoch::parse_epoch_unix_ns(&scenario.orbit.epoch)
+            .map_err(McapLogError::from)?,
+        target_size_m: scenario.target.size,
+        arrow_scale: arrow_scale(&scenario.limits),
+        scenario_toml: &toml,
+        scenario_name: &scenario.name,
+        urdf: scenario.robot.urdf.as_deref(),
+    };
+    let log = McapLog::create(mcap, mission.model(), &setup)?;
+    let mut logger = Logger { log, flushed: Instant::now(), inner: observer };
     let result = mission.run_observed(mode, None, &mut logger);
     let mut log = logger.log;
     if let Ok((summary, _)) = &result {

@@ -84,6 +84,10 @@ fn bad_values(field: &Field) -> Vec<String> {
         }
         Kind::Text(max) => bad.extend([format!("\"{}\"", "n".repeat(max + 1)), "5".into()]),
         Kind::Path => bad.extend(["\"\"".to_owned(), "5".to_owned()]),
+        Kind::Epoch => bad.extend(
+            ["\"2026-01-01\"", "\"2026-02-30T00:00:00Z\"", "\"2026-01-01T00:00:00\"", "\"1969-12-31T23:59:59Z\"", "5"]
+                .map(str::to_owned),
+        ),
     }
     bad
 }

@@ -146,6 +146,7 @@ fn expected_type(kind: Kind) -> &'static str {
         Kind::Flag => "true or false",
         Kind::Choice(_) | Kind::Text(_) => "a string",
         Kind::Path => "a file path (a string)",
+        Kind::Epoch => "a UTC time (a string)",
     }
 }
 
@@ -309,6 +310,13 @@ fn check_value(field: &Field, key: &str, value: &mut Value) -> Result<(), Scenar
                 key: key.to_owned(),
                 value: show(value),
                 expected: "a non-empty path of at most 4096 bytes without NUL".into(),
+            }),
+            other => Err(wrong_type(other)),
+        },
+        Kind::Epoch => match value {
+            Value::String(s) => crate::mcap_log::epoch::parse_epoch_unix_ns(s).map(|_| ()).map_err(|e| {
+                let expected = format!("a UTC time, e.g. {} ({})", crate::mcap_log::epoch::DEFAULT_EPOCH, e.reason);
+                ScenarioError::OutOfRange { key: key.to_owned(), value: show(value), expected }
             }),
             other => Err(wrong_type(other)),
         },

@@ -78,6 +78,8 @@ pub enum Kind {
     Text(usize),
     /// A file path.
     Path,
+    /// A UTC instant in ISO 8601 (`2026-01-01T00:00:00Z`), see [`crate::mcap_log::epoch`].
+    Epoch,
 }
 
 /// One scenario key.
@@ -191,6 +193,12 @@ pub const FIELDS: &[Field] = &[
     field("orbit.raan", real(Ge(-TURN), Ge(TURN)), "rad", "Right ascension of the ascending node."),
     field("orbit.argp", real(Ge(-TURN), Ge(TURN)), "rad", "Argument of periapsis."),
     field("orbit.nu", real(Ge(-TURN), Ge(TURN)), "rad", "True anomaly at t = 0."),
+    field(
+        "orbit.epoch",
+        Kind::Epoch,
+        "",
+        "UTC instant of t = 0 (ISO 8601, `Z` or `±HH:MM`): the time base of the MCAP log (Foxglove shows it).",
+    ),
     field(
         "environment.enabled",
         Kind::Flag,

@@ -89,11 +89,22 @@ pub struct OrbitSpec {
     pub argp: f64,
     /// True anomaly at t = 0 (rad).
     pub nu: f64,
+    /// UTC instant of t = 0, ISO 8601 (default [`crate::mcap_log::epoch::DEFAULT_EPOCH`]).
+    pub epoch: String,
 }
 
 impl Default for OrbitSpec {
     fn default() -> Self {
-        Self { altitude: 500e3, a: None, e: 0.0, i: 0.0, raan: 0.0, argp: 0.0, nu: 0.0 }
+        Self {
+            altitude: 500e3,
+            a: None,
+            e: 0.0,
+            i: 0.0,
+            raan: 0.0,
+            argp: 0.0,
+            nu: 0.0,
+            epoch: crate::mcap_log::epoch::DEFAULT_EPOCH.to_owned(),
+        }
     }
 }
 

@@ -32,6 +32,7 @@ fn kind_text(field: &Field) -> String {
         Kind::Choice(names) => format!("one of {}", names_text(names).replace('"', "`")),
         Kind::Text(max) => format!("text, at most {max} characters"),
         Kind::Path => "file path".to_owned(),
+        Kind::Epoch => "UTC time, ISO 8601 (`YYYY-MM-DDTHH:MM:SS[.f]Z` or `±HH:MM`), 1970 to 2100".to_owned(),
     }
 }
 
