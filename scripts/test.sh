@@ -34,6 +34,9 @@ cargo test --workspace --locked
 step "embedded build: cfsr-core for thumbv7em-none-eabihf (no_std, no alloc)"
 cargo build -p cfsr-core --no-default-features --target thumbv7em-none-eabihf --locked
 
+step "onboard: cfsr-core firmware on QEMU mps2-an386 (Cortex-M4F) matches the host to 1e-12; panic paths, stack, memory, code size, instruction counts (docs/onboard.md)"
+PYTHON=.venv/bin/python tests/onboard/run.sh
+
 step "CLI: cfsr eval against live Pinocchio on robots and states not in the fixtures"
 cargo build --release --locked --bin cfsr
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/fixtures/check_eval.py

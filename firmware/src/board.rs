@@ -23,6 +23,10 @@ extern "C" {
     /// First byte after `.bss` and `.uninit` (cortex-m-rt's linker script): the stack can
     /// grow down to here.
     static __sheap: u32;
+}
+
+#[cfg(not(cfsr_find_panics))]
+extern "C" {
     /// Deliberately never defined anywhere: the panic handler calls it, so a firmware in
     /// which any panic is still reachable after optimisation fails to link
     /// (docs/onboard.md#no-panic-path).

@@ -207,37 +207,76 @@ pub fn reset(case: &Case, ws: &mut Workspace) -> Result<()> {
     Ok(())
 }
 
-/// Runs `call` once on `ws` (the RK4 step advances the state).
+/// Runs `call` once on `ws` (the RK4 step advances the state). Each call is a function of its
+/// own, not inlined, so that its stack figure is its own.
 pub fn evaluate(call: Call, case: &Case, ws: &mut Workspace) -> Result<()> {
+    match call {
+        Call::ForwardKinematics => run_forward_kinematics(case, ws),
+        Call::Jacobian => run_jacobian(case, ws),
+        Call::Rnea => run_rnea(case, ws),
+        Call::Crba => run_crba(case, ws),
+        Call::Aba => run_aba(case, ws),
+        Call::Rk4 => run_rk4(case, ws),
+    }
+}
+
+/// `forward_kinematics` at the state.
+#[inline(never)]
+fn run_forward_kinematics(case: &Case, ws: &mut Workspace) -> Result<()> {
+    forward_kinematics(&case.model, &mut ws.data, head("q", &ws.state.q, case.model.nq())?)
+}
+
+/// `frame_jacobian` of the end effector at the state.
+#[inline(never)]
+fn run_jacobian(case: &Case, ws: &mut Workspace) -> Result<()> {
+    let q = head("q", &ws.state.q, case.model.nq())?;
+    frame_jacobian(&case.model, &mut ws.data, q, case.ee_frame, ReferenceFrame::Aligned).map(|_| ())
+}
+
+/// `rnea` at the state and acceleration input.
+#[inline(never)]
+fn run_rnea(case: &Case, ws: &mut Workspace) -> Result<()> {
+    let (s, model) = (&ws.state, &case.model);
+    let (q, v, a) = (head("q", &s.q, model.nq())?, head("v", &s.v, model.nv())?, head("a", &s.a, model.nv())?);
+    rnea(model, &mut ws.data, q, v, a, &RootMotion::INERTIAL, None).map(|_| ())
+}
+
+/// `crba` at the state.
+#[inline(never)]
+fn run_crba(case: &Case, ws: &mut Workspace) -> Result<()> {
+    crba(&case.model, &mut ws.data, head("q", &ws.state.q, case.model.nq())?).map(|_| ())
+}
+
+/// `aba` at the state and force input.
+#[inline(never)]
+fn run_aba(case: &Case, ws: &mut Workspace) -> Result<()> {
+    let (s, model) = (&ws.state, &case.model);
+    let (q, v, tau) = (head("q", &s.q, model.nq())?, head("v", &s.v, model.nv())?, head("tau", &s.tau, model.nv())?);
+    aba(model, &mut ws.data, q, v, tau, &RootMotion::INERTIAL, None).map(|_| ())
+}
+
+/// One `rk4_step` of the controlled-floating controller; advances the state.
+#[inline(never)]
+fn run_rk4(case: &Case, ws: &mut Workspace) -> Result<()> {
     let model = &case.model;
     let (nq, nv, n) = (model.nq(), model.nv(), model.n_joints());
     let s = &ws.state;
-    let q = head("q", &s.q, nq)?;
-    let v = head("v", &s.v, nv)?;
-    match call {
-        Call::ForwardKinematics => forward_kinematics(model, &mut ws.data, q),
-        Call::Jacobian => frame_jacobian(model, &mut ws.data, q, case.ee_frame, ReferenceFrame::Aligned).map(|_| ()),
-        Call::Rnea => rnea(model, &mut ws.data, q, v, head("a", &s.a, nv)?, &RootMotion::INERTIAL, None).map(|_| ()),
-        Call::Crba => crba(model, &mut ws.data, q).map(|_| ()),
-        Call::Aba => aba(model, &mut ws.data, q, v, head("tau", &s.tau, nv)?, &RootMotion::INERTIAL, None).map(|_| ()),
-        Call::Rk4 => {
-            let environment = &case.environment as &dyn ForceProvider;
-            let control_data = &mut ws.control;
-            let no_joint_torque = [0.0; MAX_JOINTS];
-            let joint_torque = head("joint torque", &no_joint_torque, n)?;
-            let control = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| -> Result<()> {
-                let out = case.controller.compute(model, control_data, Some(environment), t, q, v, joint_torque)?;
-                tau.iter_mut().zip(out.tau).for_each(|(dst, src)| *dst = src);
-                Ok(())
-            };
-            let (q_next, v_next) = (head_mut("q_next", &mut ws.q_next, nq)?, head_mut("v_next", &mut ws.v_next, nv)?);
-            rk4_step(model, &mut ws.data, Some(environment), s.t_s, RK4_STEP_S, q, v, control, q_next, v_next)?;
-            ws.state.q = ws.q_next;
-            ws.state.v = ws.v_next;
-            ws.state.t_s += RK4_STEP_S;
-            Ok(())
-        }
-    }
+    let (q, v) = (head("q", &s.q, nq)?, head("v", &s.v, nv)?);
+    let environment = &case.environment as &dyn ForceProvider;
+    let control_data = &mut ws.control;
+    let no_joint_torque = [0.0; MAX_JOINTS];
+    let joint_torque = head("joint torque", &no_joint_torque, n)?;
+    let control = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| -> Result<()> {
+        let out = case.controller.compute(model, control_data, Some(environment), t, q, v, joint_torque)?;
+        tau.iter_mut().zip(out.tau).for_each(|(dst, src)| *dst = src);
+        Ok(())
+    };
+    let (q_next, v_next) = (head_mut("q_next", &mut ws.q_next, nq)?, head_mut("v_next", &mut ws.v_next, nv)?);
+    rk4_step(model, &mut ws.data, Some(environment), s.t_s, RK4_STEP_S, q, v, control, q_next, v_next)?;
+    ws.state.q = ws.q_next;
+    ws.state.v = ws.v_next;
+    ws.state.t_s += RK4_STEP_S;
+    Ok(())
 }
 
 /// Prints every number `call` produced: `value <case> <call> <index> <f64 bits, hex>`.
