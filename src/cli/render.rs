@@ -159,9 +159,17 @@ pub fn figure4(args: &Figure4Args) -> Result<(), CliError> {
     emit(&format!("wrote {} ({} x {}, {})", args.output.display(), image.width(), image.height(), renderer.adapter()))
 }
 
-/// `cfsr run --frames`: the logged samples at `fps` as PNGs, with the target, grasp point and
-/// the end-effector trail.
-pub fn write_frames(scenario: &Scenario, samples: &[RunSample], dir: &Path, fps: f64) -> Result<String, String> {
+/// Where `cfsr run` writes its rendered frames.
+pub enum FramesOut<'a> {
+    /// A PNG sequence in this directory (`--frames`).
+    Pngs(&'a Path),
+    /// One animated GIF (`--gif`), of frames this many pixels wide and high.
+    Gif(&'a Path, u32, u32),
+}
+
+/// `cfsr run --frames` / `--gif`: the logged samples at `fps` as PNGs or one animated GIF,
+/// with the target, grasp point and the end-effector trail.
+pub fn write_frames(scenario: &Scenario, samples: &[RunSample], out: FramesOut, fps: f64) -> Result<String, String> {
     let robot = RenderRobot::load(scenario.robot.urdf.as_deref()).map_err(|e| e.to_string())?;
     let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
     let picked = crate::render::frame_samples(&t, fps);
@@ -176,6 +184,18 @@ pub fn write_frames(scenario: &Scenario, samples: &[RunSample], dir: &Path, fps:
     });
     options.scene.grasp_point = Some(last.grasp_t.into());
     let renderer = Renderer::new().map_err(|e| e.to_string())?;
-    let paths = crate::render::render_sequence(&renderer, &robot, &qs, dir, &options).map_err(|e| e.to_string())?;
-    Ok(format!("{} frames in {}", paths.len(), dir.display()))
+    match out {
+        FramesOut::Pngs(dir) => {
+            let paths =
+                crate::render::render_sequence(&renderer, &robot, &qs, dir, &options).map_err(|e| e.to_string())?;
+            Ok(format!("{} frames in {}", paths.len(), dir.display()))
+        }
+        FramesOut::Gif(path, width, height) => {
+            let options = FrameOptions { width, height, ..options };
+            let images = crate::render::render_frames(&renderer, &robot, &qs, &options).map_err(|e| e.to_string())?;
+            let bytes = cfsr_viz::encode_gif(&images, fps).map_err(|e| e.to_string())?;
+            crate::output_file::write_file(path, &bytes).map_err(|e| e.to_string())?;
+            Ok(format!("animation: {} ({} frames at {fps} per simulated second)", path.display(), images.len()))
+        }
+    }
 }

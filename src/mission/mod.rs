@@ -2,15 +2,18 @@
 //! mode with the model-based controller of cfsr-core, and the per-run metrics.
 
 mod error;
+mod figures;
 mod flight;
 mod limits;
 mod metrics;
 mod output;
+mod record;
 mod runner;
 mod scenario;
 mod stepper;
 
 pub use error::{Divergence, MissionError};
+pub use figures::{compare_figure, run_figure};
 pub use flight::RunObserver;
 pub use limits::{
     check_run_size, run_size, step_count, RunSize, MAX_BASE_DISTANCE_M, MAX_BASE_RATE_RADPS, MAX_BASE_SPEED_MPS,
@@ -18,6 +21,7 @@ pub use limits::{
 };
 pub use metrics::{Metrics, Series, Summary};
 pub use output::{compare_modes, run_logged, summary_table};
+pub use record::{RecordedStep, Recorder, RunRecord};
 pub use runner::Mission;
 pub use scenario::*;
 pub use stepper::{ControlHook, MissionRun, StepSample};

@@ -161,8 +161,11 @@ pub fn compare_modes(
 ) -> Result<(String, Vec<Summary>), MissionError> {
     let mission = Mission::new(scenario)?;
     let mut runs = Vec::new();
+    let mut records = Vec::new();
     for mode in MODE_NAMES {
-        runs.push((mode, mission.run_observed(Some(mode), None, observer)?));
+        let mut recorder = super::Recorder { record: super::RunRecord::new(mission.model()), inner: &mut *observer };
+        runs.push((mode, mission.run_observed(Some(mode), None, &mut recorder)?));
+        records.push((mode, recorder.record));
     }
     let mut table = format!(
         "{:<20} {:>14} {:>14} {:>14} {:>12} {:>12} {:>12}\n",
@@ -180,21 +183,8 @@ pub fn compare_modes(
             s.max_base_torque_nm
         );
     }
-    let panel = |title: &str, y: &str, pick: fn(&Series) -> &Vec<f64>| {
-        let series = runs
-            .iter()
-            .map(|(mode, (_, s))| PlotSeries::new(mode, s.t.iter().copied().zip(pick(s).iter().copied()).collect()))
-            .collect();
-        Panel::new(title, "t (s)", y, series)
-    };
-    let figure = Figure::new(
-        &format!("{}: the three operation modes", scenario.name),
-        vec![
-            panel("end effector to grasp point", "m", |s| &s.ee_error_m),
-            panel("base displacement from start", "m", |s| &s.base_displacement_m),
-            panel("base force", "N", |s| &s.base_force_n),
-        ],
-    );
+    let records: Vec<(&str, &super::RunRecord)> = records.iter().map(|(m, r)| (*m, r)).collect();
+    let figure = super::compare_figure(&format!("{}: the three operation modes", scenario.name), &records);
     crate::output_file::write_file(plot, figure.to_svg().as_bytes())?;
     Ok((table, runs.into_iter().map(|(_, (s, _))| s).collect()))
 }

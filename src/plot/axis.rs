@@ -140,8 +140,8 @@ pub fn tick_label(v: f64, step: f64, kind: AxisScale) -> String {
     }
     let v = v + 0.0; // −0 → 0
     let big = v.abs().max(step.abs());
-    if v != 0.0 && (big >= 1e5 || step.abs() < 1e-4) {
-        return format!("{v:.2e}");
+    if big >= 1e5 || step.abs() < 1e-4 {
+        return if v == 0.0 { "0".to_owned() } else { format!("{v:.2e}") };
     }
     let decimals = (-step.abs().log10().floor()).max(0.0) as usize;
     format!("{v:.decimals$}")
@@ -197,5 +197,7 @@ mod tests {
         assert_eq!(tick_label(0.04, 0.02, AxisScale::Linear), "0.04");
         assert_eq!(tick_label(12000.0, 2000.0, AxisScale::Linear), "12000");
         assert_eq!(tick_label(120000.0, 20000.0, AxisScale::Linear), "1.20e5");
+        assert_eq!(tick_label(0.0, 5e-18, AxisScale::Linear), "0");
+        assert_eq!(tick_label(-5e-18, 5e-18, AxisScale::Linear), "-5.00e-18");
     }
 }

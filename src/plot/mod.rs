@@ -29,8 +29,10 @@ pub const TITLE_BAND: f64 = 36.0;
 pub const MARGIN_LEFT: f64 = 80.0;
 /// Right margin of each plot area (px).
 pub const MARGIN_RIGHT: f64 = 20.0;
-/// Space above each plot area for the panel title, without legend rows (px).
-pub const PANEL_TOP: f64 = 30.0;
+/// Space above each plot area for the panel title and the gap below the legend rows (px).
+pub const PANEL_TOP: f64 = 34.0;
+/// Offset of the first legend row's baseline from the panel band's top (px).
+const LEGEND_BASELINE: f64 = 36.0;
 /// Height of one legend row (px).
 pub const LEGEND_ROW: f64 = 16.0;
 /// Space below each plot area for x tick labels and the x label (px).
@@ -238,7 +240,7 @@ impl Figure {
                 let (yr, y_ticks) = axis::axis(p.y_range, p.y_scale, extent(&p.series, p.y_scale, |q| q.1));
                 let legend = slots
                     .iter()
-                    .map(|(dx, row)| (left + dx, y0 + PANEL_TOP - 4.0 + LEGEND_ROW * *row as f64))
+                    .map(|(dx, row)| (left + dx, y0 + LEGEND_BASELINE + LEGEND_ROW * *row as f64))
                     .collect();
                 let layout = PanelLayout {
                     band_top: y0,
@@ -437,12 +439,13 @@ mod tests {
         panel.y_range = Range::Fixed(-1.0, 1.0);
         let fig = Figure::new("f", vec![panel]);
         // An 800 × (260 + 16) panel below a 36 px title band, one legend row: x 80..780,
-        // y 36 + 30 + 16 = 82 .. 36 + 276 − 45 = 267.
+        // y 36 + 34 + 16 = 86 .. 36 + 276 − 45 = 267.
         let lines = polylines(&fig.to_svg());
-        assert_eq!(lines, vec![vec![(80.0, 267.0), (430.0, 174.5), (780.0, 82.0)]]);
+        assert_eq!(lines, vec![vec![(80.0, 267.0), (430.0, 176.5), (780.0, 86.0)]]);
         assert_eq!(fig.height_px(), 312.0);
-        // The legend entry lies above the plot area.
-        assert!(fig.layout()[0].legend[0].1 < 82.0);
+        // The legend entry lies between the panel title and the plot area.
+        let legend_y = fig.layout()[0].legend[0].1;
+        assert!(legend_y > 36.0 + 18.0 + 12.0 && legend_y < 86.0, "{legend_y}");
     }
 
     #[test]
@@ -455,16 +458,16 @@ mod tests {
         let l = &fig.layout()[1];
         assert_eq!(l.x_ticks, [0.0, 2.0, 4.0, 6.0, 8.0]);
         assert_eq!(l.y_ticks, [-0.02, 0.0, 0.02, 0.04, 0.06]);
-        // Second band starts at 36 + 276 = 312: plot area x 80..780, y 358..543.
-        assert_eq!((l.left, l.right, l.top, l.bottom), (80.0, 780.0, 358.0, 543.0));
+        // Second band starts at 36 + 276 = 312: plot area x 80..780, y 362..543.
+        assert_eq!((l.left, l.right, l.top, l.bottom), (80.0, 780.0, 362.0, 543.0));
         let lines = polylines(&fig.to_svg());
         // Series "a" is split at the NaN point: first run ends at (3.1, 0.011).
         assert_eq!(lines[1][0], (80.0, 543.0));
         let x31 = 80.0 + 3.1 / 8.0 * 700.0;
-        let y011 = 543.0 - (0.011 + 0.02) / 0.08 * 185.0;
+        let y011 = 543.0 - (0.011 + 0.02) / 0.08 * 181.0;
         assert!((lines[1][1].0 - x31).abs() < 0.006 && (lines[1][1].1 - y011).abs() < 0.006);
-        assert_eq!(lines[2], vec![(780.0, 358.0)]);
-        assert_eq!(lines[3], vec![(430.0, 543.0 - 0.25 * 185.0)]);
+        assert_eq!(lines[2], vec![(780.0, 362.0)]);
+        assert_eq!(lines[3], vec![(430.0, 543.0 - 0.25 * 181.0)]);
     }
 
     /// On a log axis zero breaks the line; the axis spans whole decades around the data; long
