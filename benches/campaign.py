@@ -94,7 +94,7 @@ def measure(runs: int) -> dict:
     m["py_1"] = runs / timed(lambda: cfsr.campaign.run(plan, workers=1))[0]
     m["py_2"] = runs / timed(lambda: cfsr.campaign.run(plan, workers=2))[0]
     m["t_run"] = 1.0 / m["py_1"]
-    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0") as cluster:
         with Client(cluster) as client:
             client.run(lambda: __import__("cfsr.campaign"))  # import once, outside the timings
             m["chunk"] = cfsr.campaign.default_chunk(runs, 2)

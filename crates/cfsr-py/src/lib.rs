@@ -5,6 +5,7 @@
 //! maps errors onto Python exceptions. No call panics across the boundary: every fallible core
 //! call returns a `Result` that becomes a `ValueError`/`KeyError`/`OSError`.
 
+mod campaign;
 mod cli;
 mod convert;
 mod mission;
@@ -764,6 +765,7 @@ fn _cfsr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<Robot>()?;
     sim::register(m)?;
+    campaign::register(m)?;
     m.add_function(wrap_pyfunction!(mission::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(mission::default_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(cli::cli_main, m)?)?;

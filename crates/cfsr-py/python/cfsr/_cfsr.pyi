@@ -1,7 +1,7 @@
 """Type stubs of the native ``cfsr._cfsr`` module (the ``cfsr`` package re-exports it)."""
 
 import os
-from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, TypedDict, Union, final
+from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Tuple, TypedDict, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -18,6 +18,12 @@ __all__ = [
     "run_scenario",
     "default_scenario",
     "cli_main",
+    "campaign_runs",
+    "campaign_columns",
+    "campaign_materialize",
+    "campaign_chunk",
+    "campaign_finish",
+    "CAMPAIGN_PARTS_DIR",
 ]
 
 EARTH_MU: float
@@ -342,3 +348,25 @@ def default_scenario() -> str:
 
 def cli_main(argv: List[str]) -> int:
     """Runs the ``cfsr`` command line with ``argv`` (program name first); returns its exit status."""
+
+def campaign_runs(text: str, base_dir: str) -> int:
+    """The number of runs of the campaign TOML ``text`` (relative scenario paths against
+    ``base_dir``); ValueError naming the key of an invalid campaign."""
+
+def campaign_columns(text: str, base_dir: str) -> List[Tuple[str, str]]:
+    """The (name, type) of each column of the campaign's rows, in order; type is "f64",
+    "i64", "u64", "bool" or "str"."""
+
+def campaign_materialize(text: str, base_dir: str, index: int) -> str:
+    """The complete scenario TOML of run ``index``."""
+
+def campaign_chunk(text: str, base_dir: str, start: int, stop: int) -> Dict[str, Union[npt.NDArray[Any], List[str]]]:
+    """Runs ``[start, stop)`` with the GIL released; the rows by column (numpy arrays, or
+    lists of str for text columns)."""
+
+def campaign_finish(text: str, base_dir: str, out_dir: Union[str, os.PathLike[str]], path: Optional[Union[str, os.PathLike[str]]] = None) -> Tuple[int, int]:
+    """Merges out_dir's checkpoint parts into runs.parquet in run order and writes
+    summary.json and report.html as ``cfsr campaign --out`` does; returns (rows, successes)."""
+
+CAMPAIGN_PARTS_DIR: str
+"""The checkpoint folder of finished rows inside a campaign's output directory."""

@@ -48,11 +48,13 @@ class Campaign:
     """
 
     def __init__(self, source: Union[str, "os.PathLike[str]"], base_dir: Optional[Union[str, "os.PathLike[str]"]] = None):
+        self.path: Optional[Path] = None
         if isinstance(source, str) and "\n" in source:
             self.text = source
             self.base_dir = str(Path(base_dir if base_dir is not None else os.getcwd()).resolve())
         else:
             path = Path(source)
+            self.path = path
             self.text = path.read_text(encoding="utf-8")
             self.base_dir = str((Path(base_dir) if base_dir is not None else path.parent).resolve())
         self.runs: int = _cfsr.campaign_runs(self.text, self.base_dir)
@@ -130,28 +132,30 @@ def _dask_results(campaign: Campaign, ranges: List[Tuple[int, int]], client: Any
         future.release()
 
 
-class _RunOrderWriter:
-    """Writes finished chunks to ``DIR/runs.parquet`` in run order, one row group per chunk:
-    a chunk that finishes early waits in memory until the chunks before it are written."""
+class _PartWriter:
+    """Writes each finished chunk as a complete Parquet part file in the output directory's
+    checkpoint folder, the local executor's format: a campaign stopped half-way keeps every
+    finished chunk (``cfsr campaign FILE --out DIR --resume`` completes it), and the Rust code
+    merges the parts into ``runs.parquet`` in run order at the end."""
 
-    def __init__(self, path: Path, schema: Any):
+    def __init__(self, out_dir: Path):
+        self.dir = out_dir / _cfsr.CAMPAIGN_PARTS_DIR
+        self.dir.mkdir(parents=True, exist_ok=True)
+        # A new campaign replaces the rows of an earlier one in the same directory.
+        for stale in self.dir.glob("part-*.parquet"):
+            stale.unlink()
+        (out_dir / "runs.parquet").unlink(missing_ok=True)
+        self.seq = 0
+
+    def add(self, table: Any) -> None:
+        """Writes one chunk's rows as the next part (complete, or not there at all)."""
         import pyarrow.parquet as pq
 
-        self._writer = pq.ParquetWriter(str(path), schema, compression="snappy")
-        self._waiting: Dict[int, Tuple[int, Any]] = {}
-        self.next_start = 0
-
-    def add(self, start: int, stop: int, table: Any) -> None:
-        """Queues the chunk ``[start, stop)`` and writes every chunk now in run order."""
-        self._waiting[start] = (stop, table)
-        while self.next_start in self._waiting:
-            stop, ready = self._waiting.pop(self.next_start)
-            self._writer.write_table(ready)
-            self.next_start = stop
-
-    def close(self) -> None:
-        """Finishes the file (its footer)."""
-        self._writer.close()
+        name = f"part-{self.seq:08}.parquet"
+        partial = self.dir / f".{name}.partial"
+        pq.write_table(table, str(partial), compression="snappy")
+        os.replace(partial, self.dir / name)
+        self.seq += 1
 
 
 def _schema(columns: List[Tuple[str, str]]) -> Any:
@@ -184,8 +188,9 @@ def run(
     * ``client``: a ``dask.distributed.Client``: every chunk is a Dask task on its cluster
       (``LocalCluster``, ``SLURMCluster``, ``KubeCluster``, ...); None: threads on this
       machine (``workers``, default all cores), each chunk with the GIL released;
-    * ``out``: a directory that receives ``runs.parquet`` (written in run order as chunks
-      finish), ``summary.json`` and ``report.html``, as ``cfsr campaign --out``;
+    * ``out``: a directory that receives ``runs.parquet`` (each chunk checkpointed as it
+      finishes, merged in run order at the end), ``summary.json`` and ``report.html``, as
+      ``cfsr campaign --out`` writes them (the same Rust code);
     * ``chunk``: runs per chunk (default ``default_chunk(runs, workers)``);
     * ``progress``: called as ``progress(runs_done, runs)`` after each chunk.
 
@@ -210,29 +215,22 @@ def run(
     results = _local_results(campaign, ranges, n_workers) if client is None else _dask_results(campaign, ranges, client)
 
     schema = _schema(campaign.columns)
-    writer = None
-    if out is not None:
-        out_dir = Path(out)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        writer = _RunOrderWriter(out_dir / "runs.parquet", schema)
+    writer = _PartWriter(Path(out)) if out is not None else None
     tables: Dict[int, Any] = {}
     done = 0
-    try:
-        for start, columns in results:
-            if start in tables:  # a chunk is a pure function: a second copy is the same rows
-                continue
-            table = _table(campaign.columns, columns, schema)
-            tables[start] = table
-            if writer is not None:
-                writer.add(start, stops[start], table)
-            done += stops[start] - start
-            if progress is not None:
-                progress(done, campaign.runs)
-    finally:
+    for start, columns in results:
+        if start in tables:  # a chunk is a pure function: a second copy is the same rows
+            continue
+        table = _table(campaign.columns, columns, schema)
+        tables[start] = table
         if writer is not None:
-            writer.close()
-    ordered = [tables[s] for s, _ in ranges]
-    frame = (pa.concat_tables(ordered) if ordered else schema.empty_table()).to_pandas()
+            writer.add(table)
+        done += stops[start] - start
+        if progress is not None:
+            progress(done, campaign.runs)
     if out is not None:
-        _cfsr.campaign_report(campaign.text, campaign.base_dir, str(Path(out)))
-    return pd.DataFrame(frame)
+        path = str(campaign.path) if campaign.path is not None else None
+        _cfsr.campaign_finish(campaign.text, campaign.base_dir, str(out), path)
+    ordered = [tables[s] for s, _ in ranges]
+    frame = pa.concat_tables(ordered) if ordered else schema.empty_table()
+    return pd.DataFrame(frame.to_pandas())

@@ -1,0 +1,174 @@
+"""cfsr.campaign: the Rust CLI, the Python local executor and a Dask LocalCluster give the
+same rows (bit for bit, all columns but wall_s), a worker killed mid-campaign loses and
+duplicates no run, `python -m cfsr campaign --scheduler` writes the CLI's files, and invalid
+campaigns raise errors naming their key."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+import pytest
+
+import cfsr
+import cfsr.campaign
+from conftest import campaign_text, cli, write_campaign
+
+RUNS = 24
+
+
+def assert_same_rows(a: pd.DataFrame, b: pd.DataFrame):
+    """Same columns, dtypes and row order; every column but wall_s equal bit for bit."""
+    assert list(a.columns) == list(b.columns)
+    assert list(a.dtypes) == list(b.dtypes)
+    assert len(a) == len(b)
+    for name in a.columns:
+        if name == "wall_s":
+            continue
+        x, y = a[name].to_numpy(), b[name].to_numpy()
+        if x.dtype == np.float64:
+            assert np.array_equal(x.view(np.uint64), y.view(np.uint64)), name
+        else:
+            assert list(x) == list(y), name
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The campaign file and the rows, summary and report of `cfsr campaign --out`."""
+    directory = tmp_path_factory.mktemp("campaign")
+    path = write_campaign(directory, RUNS)
+    out = directory / "cli"
+    done = cli(["campaign", str(path), "--out", str(out), "--workers", "2"])
+    assert done.returncode == 0, done.stderr
+    rows = pq.read_table(out / "runs.parquet").to_pandas()
+    return path, rows, out
+
+
+def test_cli_rows_are_one_per_run_with_dispersed_columns(reference):
+    _, rows, _ = reference
+    assert list(rows["run"]) == list(range(RUNS))
+    assert set(rows["status"]) == {"ok"}
+    assert "target.angular_velocity[2]" in rows.columns and "base.start_position[0]" in rows.columns
+    # The uniform dispersion stays in its bounds; the choice takes only listed values.
+    assert rows["base.start_position[1]"].between(-9.5, -8.5).all()
+    assert set(rows["gains.base_position_wn"]) <= {0.4, 0.5, 0.6}
+    # The success condition is exactly the threshold on the metric column.
+    assert list(rows["success"]) == list(rows["propellant_kg"] <= 0.00125)
+
+
+def test_python_local_executor_equals_cli(reference, tmp_path):
+    path, expected, cli_out = reference
+    for workers, chunk in [(1, None), (2, 5)]:
+        rows = cfsr.campaign.run(path, workers=workers, chunk=chunk, out=tmp_path / f"w{workers}")
+        assert_same_rows(rows, expected)
+        assert_same_rows(pq.read_table(tmp_path / f"w{workers}" / "runs.parquet").to_pandas(), expected)
+        assert pq.read_schema(tmp_path / f"w{workers}" / "runs.parquet") == pq.read_schema(cli_out / "runs.parquet")
+
+
+def test_campaign_text_resolves_scenario_against_base_dir(reference):
+    path, expected, _ = reference
+    rows = cfsr.campaign.run(cfsr.campaign.Campaign(path.read_text(), base_dir=path.parent), chunk=7)
+    assert_same_rows(rows, expected)
+
+
+def test_dask_local_cluster_equals_cli(reference, client, tmp_path):
+    path, expected, cli_out = reference
+    rows = cfsr.campaign.run(path, client=client, out=tmp_path, chunk=3)
+    assert_same_rows(rows, expected)
+    written = pq.read_table(tmp_path / "runs.parquet").to_pandas()
+    assert_same_rows(written, expected)
+    # The summary is computed by the same Rust code from the same rows.
+    assert json.loads((tmp_path / "summary.json").read_text()) == json.loads((cli_out / "summary.json").read_text())
+    assert (tmp_path / "report.html").read_text().startswith("<!DOCTYPE html>")
+
+
+def test_worker_killed_mid_campaign_loses_and_duplicates_no_run(tmp_path):
+    from dask.distributed import Client, LocalCluster
+
+    path = write_campaign(tmp_path, 30, duration_s=30.0)
+    expected = cfsr.campaign.run(path, workers=2)
+    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0") as cluster:
+        with Client(cluster) as client:
+            before = client.run(os.getpid)
+            killed = []
+
+            def kill_a_busy_worker(done, runs):
+                """After the first chunk, SIGKILLs a worker that is running a chunk."""
+                if killed:
+                    return
+                busy = [w for w, keys in client.processing().items() if keys]
+                assert busy, "no worker was running a chunk"
+                killed.append(before[busy[0]])
+                os.kill(before[busy[0]], signal.SIGKILL)
+
+            rows = cfsr.campaign.run(path, client=client, chunk=2, progress=kill_a_busy_worker, out=tmp_path / "out")
+            after = client.run(os.getpid)
+    assert killed and killed[0] not in after.values(), "the worker was not replaced"
+    assert_same_rows(rows, expected)
+    written = pq.read_table(tmp_path / "out" / "runs.parquet").to_pandas()
+    assert list(written["run"]) == list(range(30))
+    assert_same_rows(written, expected)
+
+
+def test_python_m_cfsr_campaign_on_a_scheduler(reference, cluster, tmp_path):
+    path, expected, _ = reference
+    out = tmp_path / "dask"
+    done = subprocess.run(
+        [sys.executable, "-m", "cfsr", "campaign", str(path), "--scheduler", cluster.scheduler_address, "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert f"{RUNS} runs on {cluster.scheduler_address}" in done.stdout
+    assert_same_rows(pq.read_table(out / "runs.parquet").to_pandas(), expected)
+    # Without --scheduler the command is the Rust program's (its usage error: status 2).
+    usage = subprocess.run([sys.executable, "-m", "cfsr", "campaign", str(path), "--no-such-option"], capture_output=True)
+    assert usage.returncode == 2
+
+
+def test_materialized_run_reproduces_its_row(reference):
+    path, expected, _ = reference
+    plan = cfsr.campaign.Campaign(path)
+    for index in (0, RUNS - 1):
+        summary = cfsr.run_scenario(plan.materialize(index))
+        for metric in ("final_ee_error_m", "propellant_kg", "max_base_force_n", "base_displacement_m"):
+            assert summary[metric] == expected[metric][index], (index, metric)
+
+
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (lambda t: t.replace("runs = 4", "rnus = 4"), "rnus"),
+        (lambda t: t.replace('distribution = "uniform"', 'distribution = "uniformly"'), "distribution"),
+        (lambda t: t.replace('key = "gains.base_position_wn"', 'key = "gains.no_such_gain"'), "gains.no_such_gain"),
+        (lambda t: t.replace("runs = 4", "runs = -4"), "runs"),
+    ],
+)
+def test_invalid_campaign_raises_naming_the_key(tmp_path, edit, key):
+    write_campaign(tmp_path, 4)
+    text = edit(campaign_text(4))
+    with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+        cfsr.campaign.run(cfsr.campaign.Campaign(text, base_dir=tmp_path))
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    done = subprocess.run(
+        [sys.executable, "-m", "cfsr", "campaign", str(bad), "--scheduler", "tcp://127.0.0.1:1"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 1 and key in done.stderr, done.stderr
+
+
+def test_chunk_outside_the_runs_is_refused(tmp_path):
+    path = write_campaign(tmp_path, 4)
+    plan = cfsr.campaign.Campaign(path)
+    with pytest.raises(ValueError, match=r"\[3, 5\)"):
+        cfsr.campaign.run_chunk(plan.text, plan.base_dir, 3, 5)
+    with pytest.raises(ValueError, match="chunk"):
+        cfsr.campaign.run(plan, chunk=0)
