@@ -33,9 +33,9 @@ pub(crate) fn crba_from_base_relative(model: &Model, data: &mut Data) {
     for (k, joint) in joints.iter().enumerate() {
         data.base_columns[6 + k] = subspace_in(joint, &data.base_relative[k + 1]);
     }
-    for (k, joint) in joints.iter().enumerate().rev() {
+    for k in (0..joints.len()).rev() {
         let child = data.composite_inertias[k + 1];
-        data.composite_inertias[joint.parent] += child;
+        data.composite_inertias[model.parent(k + 1)] += child;
     }
     let h = &mut data.mass_matrix;
     for k in 0..joints.len() {

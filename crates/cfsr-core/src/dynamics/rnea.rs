@@ -64,9 +64,10 @@ fn rnea_impl<'d>(
     for (k, joint) in model.joints().iter().enumerate() {
         let i = k + 1;
         let x = &data.joint_placements[i];
-        let vj = joint.motion(v[6 + k]);
-        let vi = x.act_inv_motion(&data.velocities[joint.parent]) + vj;
-        let mut ai = x.act_inv_motion(&data.accelerations[joint.parent]) + cross_joint_motion(joint, &vi, v[6 + k]);
+        let (parent, rate) = (model.parent(i), v.get(6 + k).copied().unwrap_or(0.0));
+        let vj = joint.motion(rate);
+        let vi = x.act_inv_motion(&data.velocities[parent]) + vj;
+        let mut ai = x.act_inv_motion(&data.accelerations[parent]) + cross_joint_motion(joint, &vi, rate);
         if let Some(a) = a {
             ai += joint.motion(a[6 + k]);
         }

@@ -38,8 +38,8 @@ pub(crate) fn update_base_relative_placements(model: &Model, data: &mut Data, q:
 /// share that pass.
 pub(crate) fn compose_base_relative(model: &Model, data: &mut Data) {
     data.base_relative[0] = Se3::identity();
-    for (k, joint) in model.joints().iter().enumerate() {
-        data.base_relative[k + 1] = data.base_relative[joint.parent] * data.joint_placements[k + 1];
+    for k in 0..model.n_joints() {
+        data.base_relative[k + 1] = data.base_relative[model.parent(k + 1)] * data.joint_placements[k + 1];
     }
 }
 

@@ -53,7 +53,8 @@ pub(crate) fn point_jacobian(
         out.fixed_view_mut::<3, 1>(0, col).copy_from(&lin);
         out.fixed_view_mut::<3, 1>(3, col).copy_from(&ang);
     };
-    let mut b = body;
+    // A body of the model (callers check it): the bound only tells the optimiser.
+    let mut b = body.min(crate::MAX_BODIES - 1);
     while b != 0 {
         put(6 + b - 1, &data.jacobian_columns[6 + b - 1]);
         b = model.parent(b);
