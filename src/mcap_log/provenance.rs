@@ -100,7 +100,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shell_quoting_round_trips_through_a_posix_shell_grammar() {
+    fn shell_quoting_keeps_safe_words_and_single_quotes_the_rest() {
         assert_eq!(shell_quote("run"), "run");
         assert_eq!(shell_quote("--mcap=out/a.mcap"), "--mcap=out/a.mcap");
         assert_eq!(shell_quote("a b"), "'a b'");

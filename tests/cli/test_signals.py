@@ -62,6 +62,16 @@ class Run:
         return code
 
 
+# Log time of t = 0: the default `[orbit] epoch`, 2026-01-01T00:00:00Z (20 454 days after 1970).
+EPOCH_NS = 20_454 * 86_400 * 10**9
+
+
+def sim_time(log_time_ns):
+    """Simulation time (s) of a log time (ns since 1970)."""
+    assert log_time_ns >= EPOCH_NS, log_time_ns
+    return (log_time_ns - EPOCH_NS) / 1e9
+
+
 def log_times(path):
     """Log times (ns) of every message, through the summary and index."""
     with open(path, "rb") as f:
@@ -82,7 +92,7 @@ def test_sigint_and_sigterm_finish_the_log(tmp_path, sig, code, after_s):
     assert state == sorted(state) and len(set(state)) == len(state)
     # the last logged state is within a log interval (5 steps of 0.02 s) of the last progress
     last_progress_t = run.progress[-1][1]
-    assert state[-1] / 1e9 >= last_progress_t - 0.1 - 1e-9
+    assert sim_time(state[-1]) >= last_progress_t - 0.1 - 1e-9
     assert not (tmp_path / ".run.mcap.partial").exists()
 
 
@@ -97,4 +107,4 @@ def test_after_sigkill_the_partial_log_is_recoverable(tmp_path):
     # everything the run had reached 1 s before the kill is in the file
     reached = [t for wall, t in run.progress if wall <= run.sent - 1.0]
     assert reached, run.progress
-    assert state[-1] / 1e9 >= reached[-1] - 0.1 - 1e-9, (state[-1] / 1e9, reached[-1])
+    assert sim_time(state[-1]) >= reached[-1] - 0.1 - 1e-9, (sim_time(state[-1]), reached[-1])
