@@ -27,8 +27,9 @@ from . import _cfsr
 
 __all__ = ["Campaign", "run", "run_chunk", "default_chunk"]
 
-#: Runs per chunk at most by default: with the default scenario (about 0.3 s a run) the Dask
-#: overhead of one chunk (a few ms, measured by benches/campaign.py) is well under 1 %.
+#: Runs per chunk at most by default. The Dask overhead of a chunk is t_task / (chunk * t_run);
+#: benches/campaign.py measures both (docs/campaigns.md#scaling-to-a-cluster): for the default
+#: scenario it stays far below 5 % even at one run per chunk.
 MAX_DEFAULT_CHUNK = 16
 #: Chunks per worker at least by default, so that a slow or lost chunk does not idle the others.
 CHUNKS_PER_WORKER = 4
