@@ -45,6 +45,9 @@ step "renderer: cfsr render and cfsr figure4 write PNGs headless (lavapipe; pixe
 target/release/cfsr render --q "0 30 0 60 0 0 0" --deg -o target/render-check.png
 target/release/cfsr figure4 -o target/figure4-check.png
 
+step "outputs: cfsr run --plot/--series/--gif, compare-modes --json, progress lines, Collada meshes rendered (tests/outputs)"
+CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/outputs
+
 step "missions: cfsr run (default controlled-floating capture) + MCAP read back with the Python mcap package; cfsr compare-modes"
 target/release/cfsr run --quiet --mcap target/cfsr_run.mcap --summary target/cfsr_run_summary.json
 CFSR_MCAP="$PWD/target/cfsr_run.mcap" CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/mission/check_mcap.py
