@@ -41,8 +41,8 @@ pub fn aba<'d>(
     for (k, joint) in joints.iter().enumerate() {
         let i = k + 1;
         let s = subspace_in(joint, &data.base_relative[i]);
-        let vj = s * v[6 + k];
-        let vi = data.aba_v[joint.parent] + vj;
+        let vj = s * v.get(6 + k).copied().unwrap_or(0.0);
+        let vi = data.aba_v[model.parent(i)] + vj;
         data.aba_s[i] = s;
         data.aba_v[i] = vi;
         data.aba_c[i] = vi.cross_motion(&vj);
@@ -59,8 +59,8 @@ pub fn aba<'d>(
     }
 
     // Pass 2: articulated inertias and bias forces, leaves to base.
-    for (k, joint) in joints.iter().enumerate().rev() {
-        let i = k + 1;
+    for k in (0..joints.len()).rev() {
+        let (i, parent) = (k + 1, model.parent(k + 1));
         let s = data.aba_s[i];
         let mut ia = data.articulated[i];
         let u = ia.mul_motion(&s);
@@ -69,11 +69,11 @@ pub fn aba<'d>(
             return Err(Error::NotPositiveDefinite { what: "articulated inertia along a joint axis" });
         }
         let d_inv = 1.0 / d;
-        let u_scalar = tau[6 + k] - s.dot(&data.articulated_bias[i]);
+        let u_scalar = tau.get(6 + k).copied().unwrap_or(0.0) - s.dot(&data.articulated_bias[i]);
         ia.sub_rank_one(&u, d_inv);
         let pa = data.articulated_bias[i] + ia.mul_motion(&data.aba_c[i]) + u * (u_scalar * d_inv);
-        data.articulated[joint.parent] += ia;
-        data.articulated_bias[joint.parent] += pa;
+        data.articulated[parent] += ia;
+        data.articulated_bias[parent] += pa;
         data.aba_u[i] = u;
         data.aba_d_inv[i] = d_inv;
         data.aba_u_scalar[i] = u_scalar;

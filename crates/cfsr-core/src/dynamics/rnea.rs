@@ -69,7 +69,7 @@ fn rnea_impl<'d>(
         let vi = x.act_inv_motion(&data.velocities[parent]) + vj;
         let mut ai = x.act_inv_motion(&data.accelerations[parent]) + cross_joint_motion(joint, &vi, rate);
         if let Some(a) = a {
-            ai += joint.motion(a[6 + k]);
+            ai += joint.motion(a.get(6 + k).copied().unwrap_or(0.0));
         }
         let inertia = &bodies[i].inertia;
         data.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
