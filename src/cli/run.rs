@@ -86,6 +86,8 @@ const REDRAW: Duration = Duration::from_millis(500);
 
 /// Percentages at which progress is printed as a plain line when stderr is not a terminal.
 const PLAIN_STEPS: i64 = 25;
+/// Wall-clock time after which a plain progress line is printed anyway (long runs).
+const PLAIN_INTERVAL: Duration = Duration::from_secs(10);
 
 /// The command line's observer: progress bar, signal polling, samples kept for `--frames`,
 /// `--gif`, `--plot` and `--series`.
@@ -119,14 +121,15 @@ impl Watch {
     }
 
     /// Reports progress: on a terminal a bar redrawn in place, else one plain line at 0, 25,
-    /// 50, 75 and 100 %.
+    /// 50, 75 and 100 % and after every 10 s of wall-clock time without one.
     fn progress(&mut self, k: usize, steps: usize, t: f64) {
         let percent = if steps == 0 { 100 } else { (k as f64 / steps as f64 * 100.0).floor() as i64 };
         let mut err = std::io::stderr().lock();
         if !self.terminal {
             let mark = percent / PLAIN_STEPS * PLAIN_STEPS;
-            if mark > self.percent {
-                self.percent = mark;
+            if mark > self.percent || self.drawn.elapsed() >= PLAIN_INTERVAL {
+                self.percent = self.percent.max(mark);
+                self.drawn = Instant::now();
                 let _ = writeln!(err, "cfsr: {percent}%  step {k} / {steps}  t = {t:.1} s");
             }
             return;

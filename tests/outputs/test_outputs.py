@@ -166,7 +166,10 @@ def test_progress_is_a_few_plain_lines_when_stderr_is_a_file(run_dir):
     err = (run_dir / "stderr.txt").read_text()
     assert "\r" not in err
     lines = [l for l in err.splitlines() if l.startswith("cfsr: ")]
-    assert [l.split()[1] for l in lines] == ["0%", "25%", "50%", "75%", "100%"], err
+    percents = [int(l.split()[1].rstrip("%")) for l in lines]
+    # Every quarter once, in order (a slow machine adds a line per 10 s of wall-clock time).
+    assert {0, 25, 50, 75, 100} <= set(percents) and percents == sorted(percents), err
+    assert len(lines) < 12 and not err.replace("\n", "").startswith("["), err
 
 
 def test_compare_modes_figure_and_json(run_dir):
