@@ -13,7 +13,7 @@ use crate::render::{parse_configuration, parse_numbers, render_configuration, Fr
 /// Arguments of `cfsr render`.
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
-    /// URDF of the robot (its visuals; STL/OBJ meshes, else collision shapes, else capsules);
+    /// URDF of the robot (its visuals; Collada/STL/OBJ meshes, else collision shapes, else capsules);
     /// the built-in servicer if omitted.
     #[arg(long)]
     pub urdf: Option<PathBuf>,

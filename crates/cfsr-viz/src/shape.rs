@@ -51,7 +51,7 @@ pub enum Shape {
         /// Shaft radius (m).
         radius: f64,
     },
-    /// A triangle mesh (e.g. a URDF STL/OBJ visual, already scaled).
+    /// A triangle mesh (e.g. a URDF mesh visual read by `cfsr::mesh`, already scaled).
     Mesh(Arc<TriMesh>),
 }
 
