@@ -87,7 +87,7 @@ def measure(runs: int) -> dict:
     path = work / "campaign.toml"
     path.write_text(CAMPAIGN.format(runs=runs))
     plan = cfsr.campaign.Campaign(path)
-    m = {"runs": runs}
+    m = {"runs": runs, "load": os.getloadavg()[0]}
     if BIN.exists():
         m["cli_1"] = cli_runs_per_s(path, runs, 1, work / "cli1")
         m["cli_2"] = cli_runs_per_s(path, runs, 2, work / "cli2")
@@ -132,6 +132,7 @@ def tables(m: dict, command: str) -> str:
         f"| machine | {cpu_model()}, {os.cpu_count()} logical cores, {platform.system()} {platform.machine()} |",
         f"| date | {date} |",
         f"| campaign | default scenario, {m['runs']} runs |",
+        f"| load average at the start (1 min) | {m['load']:.2f} (other processes share the cores: compare ratios) |",
         "",
         "| executor | workers | runs/s | vs 1 worker |",
         "|---|---:|---:|---:|",
