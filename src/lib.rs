@@ -5,6 +5,8 @@
 
 pub use cfsr_core as core;
 
+#[cfg(feature = "campaign")]
+pub mod campaign;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod eval;

@@ -6,6 +6,8 @@
 //! stopped by SIGINT / SIGTERM (its log finished); 141 standard output closed by its reader
 //! (nothing printed, as a process ended by SIGPIPE reports in a shell).
 
+#[cfg(feature = "campaign")]
+mod campaign;
 mod paths;
 #[cfg(feature = "viz")]
 mod render;
@@ -37,6 +39,10 @@ enum Command {
     Run(run::RunArgs),
     /// Fly the same task in the three operation modes; print a table and write a plot.
     CompareModes(run::CompareArgs),
+    /// Run a Monte Carlo campaign of dispersed scenarios on every core: runs.parquet,
+    /// summary.json, report.html (docs/campaigns.md).
+    #[cfg(feature = "campaign")]
+    Campaign(campaign::CampaignArgs),
     /// Print the built-in default scenario as TOML (every key, a starting point for files).
     Scenario,
     /// Evaluate dynamics quantities for the states on stdin (JSON), write JSON to stdout.
@@ -125,6 +131,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(args) => run::run(args),
         Command::CompareModes(args) => run::compare(args),
+        #[cfg(feature = "campaign")]
+        Command::Campaign(args) => campaign::campaign(args),
         Command::Scenario => emit(&crate::mission::Scenario::default().to_toml()),
         Command::Eval { urdf, frame } => robot::eval(urdf, frame),
         Command::ExportUrdf { urdf, output } => robot::export(urdf, output),

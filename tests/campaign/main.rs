@@ -2,4 +2,8 @@
 //! dispersions and their statistics, and runs reproduced from their materialized scenario.
 
 mod bodies;
+mod distributions;
+mod errors;
+mod run;
+mod stats;
 mod table;
