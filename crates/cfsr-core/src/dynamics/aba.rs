@@ -87,9 +87,9 @@ pub fn aba<'d>(
     data.aba_a[0] = a0;
 
     // Pass 3: accelerations, base to leaves.
-    for (k, joint) in joints.iter().enumerate() {
+    for k in 0..joints.len() {
         let i = k + 1;
-        let a_bias = data.aba_a[joint.parent] + data.aba_c[i];
+        let a_bias = data.aba_a[model.parent(i)] + data.aba_c[i];
         let qdd = data.aba_d_inv[i] * (data.aba_u_scalar[i] - a_bias.dot(&data.aba_u[i]));
         data.ddq[6 + k] = qdd;
         data.aba_a[i] = a_bias + data.aba_s[i] * qdd;
