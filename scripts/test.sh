@@ -52,6 +52,7 @@ step "missions: cfsr run (default controlled-floating capture) + MCAP read back 
 target/release/cfsr run --quiet --mcap target/cfsr_run.mcap --summary target/cfsr_run_summary.json
 CFSR_MCAP="$PWD/target/cfsr_run.mcap" CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/mission/check_mcap.py
 target/release/cfsr compare-modes --plot target/compare_modes.svg
+target/release/cfsr run --scenario capture-detumble --quiet --mcap target/capture_detumble.mcap
 
 step "CLI reliability: closed pipes and full disks, SIGINT/SIGTERM/SIGKILL during runs, output path rules, run limits, streaming eval (docs/reliability.md)"
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/cli

@@ -43,8 +43,12 @@ enum Command {
     /// summary.json, report.html (docs/campaigns.md).
     #[cfg(feature = "campaign")]
     Campaign(campaign::CampaignArgs),
-    /// Print the built-in default scenario as TOML (every key, a starting point for files).
-    Scenario,
+    /// Print a built-in scenario as TOML (every key, a starting point for files).
+    Scenario {
+        /// `default` (the approach and capture) or `capture-detumble` (docs/capture.md).
+        #[arg(default_value = "default")]
+        name: String,
+    },
     /// Evaluate dynamics quantities for the states on stdin (JSON), write JSON to stdout.
     Eval {
         /// URDF of the robot (free-flyer root added); the built-in servicer if omitted.
@@ -133,7 +137,10 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::CompareModes(args) => run::compare(args),
         #[cfg(feature = "campaign")]
         Command::Campaign(args) => campaign::campaign(args),
-        Command::Scenario => emit(&crate::mission::Scenario::default().to_toml()),
+        Command::Scenario { name } => match crate::mission::Scenario::built_in(&name) {
+            Some(s) => emit(&s.to_toml()),
+            None => Err(format!("scenario: no built-in scenario `{name}` (default, capture-detumble)").into()),
+        },
         Command::Eval { urdf, frame } => robot::eval(urdf, frame),
         Command::ExportUrdf { urdf, output } => robot::export(urdf, output),
         #[cfg(feature = "viz")]

@@ -59,6 +59,9 @@ pub struct Summary {
     pub max_arm_reaction_torque_nm: f64,
     /// Fraction of steps with an actuator limit clipping the command.
     pub saturated_fraction: f64,
+    /// Capture metrics of a run with a free target (docs/capture.md#summary).
+    #[serde(flatten)]
+    pub capture: Option<super::capture::CaptureSummary>,
 }
 
 /// Time series kept for plots: time (s), end-effector error (m), base displacement (m),
@@ -123,6 +126,7 @@ impl Metrics {
                 max_arm_reaction_force_n: 0.0,
                 max_arm_reaction_torque_nm: 0.0,
                 saturated_fraction: 0.0,
+                capture: None,
             },
             saturated_steps: 0,
             steps: 0,

@@ -1,6 +1,7 @@
 //! Missions (docs/model.md#operation-modes): scenario files, the runner that flies them in any operation
 //! mode with the model-based controller of cfsr-core, and the per-run metrics.
 
+mod capture;
 mod error;
 mod figures;
 mod flight;
@@ -12,6 +13,7 @@ mod runner;
 mod scenario;
 mod stepper;
 
+pub use capture::CaptureSummary;
 pub use error::{Divergence, MissionError};
 pub use figures::{compare_figure, run_figure};
 pub use flight::RunObserver;

@@ -148,6 +148,8 @@ pub fn summary_table(s: &Summary) -> String {
         ),
         ("saturated steps", format!("{:.1} %", 100.0 * s.saturated_fraction)),
     ];
+    let mut rows = rows.to_vec();
+    rows.extend(s.capture.as_ref().map(super::capture::summary_rows).unwrap_or_default());
     let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
     rows.iter().map(|(k, v)| format!("{k:<width$}  {v}\n")).collect()
 }

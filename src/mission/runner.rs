@@ -171,12 +171,13 @@ impl Mission {
         hold: Pose,
         reach_from: Vector3<f64>,
         joints0: &[f64],
+        target: &TumblingTarget,
     ) -> Result<Controller, crate::core::Error> {
         let s = &self.scenario;
         let arm_start = s.arm.reach_start;
         let arm = match s.arm.task.as_str() {
             "grasp" if t >= arm_start => ArmTask::Grasp(GraspTask {
-                target: self.target,
+                target: *target,
                 frame: self.end_effector,
                 approach_from_t: reach_from,
                 approach_start: arm_start,
@@ -190,26 +191,12 @@ impl Mission {
             )?),
             _ => ArmTask::Joints(JointTrajectory::new(joints0, joints0, 0.0, 0.0)?),
         };
-        let g = &s.gains;
-        let l = &s.limits;
         Ok(Controller {
             mode: mode_of(mode, hold),
             base: self.base,
             arm,
-            gains: Gains {
-                base_position: Pd::critical(g.base_position_wn),
-                base_attitude: Pd::critical(g.base_attitude_wn),
-                joints: Pd::critical(g.joints_wn),
-                velocity: g.velocity,
-                task: g.task,
-                joint_limit: g.joint_limit,
-            },
-            limits: Limits {
-                base_force: l.base_force.unwrap_or(f64::INFINITY),
-                base_torque: l.base_torque.unwrap_or(f64::INFINITY),
-                joint_torque: l.joint_torque.unwrap_or(f64::INFINITY),
-                joint_rate: l.joint_rate.unwrap_or(f64::INFINITY),
-            },
+            gains: self.gains(),
+            limits: self.limits(),
             ik: IkWeights {
                 base_linear: s.ik.base_linear_weight,
                 base_angular: s.ik.base_angular_weight,
@@ -217,5 +204,34 @@ impl Mission {
                 damping: s.ik.damping,
             },
         })
+    }
+
+    /// The scenario's feedback gains.
+    pub(super) fn gains(&self) -> Gains {
+        let g = &self.scenario.gains;
+        Gains {
+            base_position: Pd::critical(g.base_position_wn),
+            base_attitude: Pd::critical(g.base_attitude_wn),
+            joints: Pd::critical(g.joints_wn),
+            velocity: g.velocity,
+            task: g.task,
+            joint_limit: g.joint_limit,
+        }
+    }
+
+    /// The scenario's actuator limits (absent = unlimited).
+    pub(super) fn limits(&self) -> Limits {
+        let l = &self.scenario.limits;
+        Limits {
+            base_force: l.base_force.unwrap_or(f64::INFINITY),
+            base_torque: l.base_torque.unwrap_or(f64::INFINITY),
+            joint_torque: l.joint_torque.unwrap_or(f64::INFINITY),
+            joint_rate: l.joint_rate.unwrap_or(f64::INFINITY),
+        }
+    }
+
+    /// Index of the end-effector frame.
+    pub(super) fn end_effector(&self) -> usize {
+        self.end_effector
     }
 }

@@ -4,14 +4,16 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+use super::capture::Capture;
 use super::limits::{MAX_BASE_DISTANCE_M, MAX_BASE_RATE_RADPS, MAX_BASE_SPEED_MPS, MAX_JOINT_RATE};
 use super::{Divergence, Metrics, Mission, MissionError, Series, Summary, MODE_NAMES};
 use crate::core::{
-    control::{joint_angle, ControlOutput, Controller, Pose},
+    control::{joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, Pd, Pose},
     dynamics::{arm_reaction_on_base, ExternalForces, RootMotion},
     integrate::ForceProvider,
     kinematics::forward_kinematics,
     orbit::Environment,
+    target::{BodyState, GraspWrench},
     Data, Model, MAX_JOINTS, MAX_NQ, MAX_NV,
 };
 use crate::sim::{Simulator, Stop};
@@ -41,15 +43,64 @@ pub struct StepSample<'a> {
     /// Reaction wrench of the arm on the base: force (N) and moment about the base origin
     /// (N m), base axes.
     pub arm_reaction_b: [f64; 6],
-    /// The robot.
+    /// The free target's state (`None` with a prescribed target), docs/capture.md.
+    pub target: Option<BodyState>,
+    /// The compliant grasp's wrench on the target while it is engaged (T axes).
+    pub grasp_wrench: Option<GraspWrench>,
+    /// The robot (with the target merged into the end-effector body once captured).
     pub model: &'a Model,
     /// Forward kinematics of `q`.
     pub data: &'a Data,
 }
 
+/// The control law of a step: the mission's controller, or the detumble once captured.
+#[derive(Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
+enum Law {
+    Mission(Controller),
+    Detumble(Detumble),
+}
+
+impl Law {
+    /// The generalized force at `(t, q, v)`.
+    #[allow(clippy::too_many_arguments)]
+    fn compute(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        provider: Option<&dyn ForceProvider>,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        zero: &[f64],
+    ) -> Result<ControlOutput, crate::core::Error> {
+        match self {
+            Law::Mission(c) => c.compute(model, data, provider, t, q, v, zero),
+            Law::Detumble(d) => d.compute(model, data, provider, t, q, v),
+        }
+    }
+
+    /// Name of the mode in force.
+    fn mode_name(&self) -> &'static str {
+        match self {
+            Law::Mission(c) => c.mode.name(),
+            Law::Detumble(_) => "controlled_floating",
+        }
+    }
+
+    /// The base reference regulated to (none for the detumble, which damps rates).
+    fn base_reference(&self, t: f64) -> Option<BaseReference> {
+        match self {
+            Law::Mission(c) => c.base_reference(t),
+            Law::Detumble(_) => None,
+        }
+    }
+}
+
 /// What the controller did at the current step (set by [`MissionRun::evaluate`]).
 struct Evaluation {
-    controller: Controller,
+    law: Law,
+    target: Option<BodyState>,
     out: ControlOutput,
     end_effector_t: Vector3<f64>,
     grasp_point_t: Vector3<f64>,
@@ -78,6 +129,11 @@ pub struct MissionRun {
     steps: usize,
     stop: Option<Stop>,
     evaluation: Option<Evaluation>,
+    capture: Option<Capture>,
+    /// The configuration when the grasp engaged (joints held from then on).
+    q_contact: Option<Vec<f64>>,
+    /// The servicer + target model once rigid.
+    stack: Option<Box<Model>>,
 }
 
 /// The base pose in `q`.
@@ -143,7 +199,11 @@ impl MissionRun {
         let mode = mission.mode_name(0.0, mode_override).to_owned();
         let hold = base_pose(q0)?;
         let metrics = new_metrics(&mission, &mode, steps);
+        let capture = Capture::new(&mission)?;
         Ok(Self {
+            capture,
+            q_contact: None,
+            stack: None,
             mode_override: mode_override.map(str::to_owned),
             sim,
             environment,
@@ -241,7 +301,7 @@ impl MissionRun {
             return Err(MissionError::Finished);
         }
         let mission = &self.mission;
-        let model = mission.model();
+        let model = self.stack.as_deref().unwrap_or(mission.model());
         let dt = mission.scenario.simulation.dt;
         let t = self.step as f64 * dt;
         let (q, v) = (self.sim.q(), self.sim.v());
@@ -255,11 +315,36 @@ impl MissionRun {
             self.reaching = true;
             self.reach_from = mission.end_effector_position(&mut self.data, q)?;
         }
-        let controller = mission.controller(t, &self.mode, self.hold, self.reach_from, &self.joints0)?;
+        if let Some(c) = self.capture.as_mut() {
+            c.command_gripper(t, model, &mut self.data, (q, v), mission.end_effector())?;
+            if c.is_compliant() && self.q_contact.is_none() {
+                self.q_contact = Some(q.to_vec());
+                self.hold = base_pose(q)?;
+            }
+        }
+        let target = match &self.capture {
+            Some(c) => c.tumbling(t),
+            None => *mission.target(),
+        };
+        let mut controller = mission.controller(t, &self.mode, self.hold, self.reach_from, &self.joints0, &target)?;
+        let joints = Pd::critical(mission.scenario.gains.joints_wn);
+        let detumble = match (&self.capture, &self.q_contact) {
+            (Some(c), Some(q_c)) => c.detumble(model, q_c, joints, mission.limits())?,
+            _ => None,
+        };
+        let law = match (detumble, &self.q_contact) {
+            (Some(d), _) if self.mode == "controlled_floating" => Law::Detumble(d),
+            (Some(_), Some(q_c)) => {
+                let held: Vec<f64> = (0..model.n_joints()).map(|k| joint_angle(model, q_c, k)).collect();
+                controller.arm = ArmTask::Joints(JointTrajectory::new(&held, &held, 0.0, 0.0)?);
+                Law::Mission(controller)
+            }
+            _ => Law::Mission(controller),
+        };
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let data = &mut self.data;
-        let mut out = controller.compute(model, data, provider, t, q, v, zero)?;
+        let mut out = law.compute(model, data, provider, t, q, v, zero)?;
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
         }
@@ -274,25 +359,38 @@ impl MissionRun {
         let arm_reaction_b =
             arm_reaction_on_base(model, data, q, v, &accel.as_slice()[..model.nv()], &root, Some(&fext))?;
         let end_effector_t = mission.end_effector_position(data, q)?;
-        let grasp_point_t = mission.target().grasp_point(t).position_t;
-        let reference = controller.base_reference(t);
+        let (grasp_point_t, target) = match &self.capture {
+            Some(c) => (c.grasp_point_t(model, data, q, v)?, Some(c.state(model, data, q, v)?)),
+            None => (mission.target().grasp_point(t).position_t, None),
+        };
+        forward_kinematics(model, data, q)?;
+        let reference = law.base_reference(t);
         let last = self.step == self.steps;
         self.metrics.add(t, dt, q, &out, &end_effector_t, &grasp_point_t, reference.as_ref(), &arm_reaction_b, last)?;
+        if let Some(c) = self.capture.as_mut() {
+            let force_n = out.tau[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
+            c.record((t, if last { 0.0 } else { dt }), force_n, model, &mut self.control_data, (q, v))?;
+        }
         if last {
             self.stop = Some(Stop::Duration);
         }
-        let e = self.evaluation.insert(Evaluation { controller, out, end_effector_t, grasp_point_t, arm_reaction_b });
+        let e = self.evaluation.insert(Evaluation { law, target, out, end_effector_t, grasp_point_t, arm_reaction_b });
         Ok(StepSample {
             t,
             q: self.sim.q(),
             v: self.sim.v(),
             control: &e.out,
-            mode: e.controller.mode.name(),
+            mode: e.law.mode_name(),
             end_effector_t: e.end_effector_t,
             grasp_point_t: e.grasp_point_t,
-            target_attitude: self.mission.target().attitude(t),
+            target_attitude: match &e.target {
+                Some(s) => s.attitude_tc(),
+                None => self.mission.target().attitude(t),
+            },
+            target: e.target,
+            grasp_wrench: self.capture.as_ref().and_then(|c| c.wrench().copied()),
             arm_reaction_b: e.arm_reaction_b,
-            model: self.mission.model(),
+            model: self.stack.as_deref().unwrap_or(self.mission.model()),
             data: &self.data,
         })
     }
@@ -305,7 +403,7 @@ impl MissionRun {
         let Some(e) = self.evaluation.take().filter(|_| self.stop.is_none()) else {
             return Err(MissionError::NotEvaluated);
         };
-        let model = self.mission.model();
+        let model = self.stack.as_deref().unwrap_or(self.mission.model());
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let control_data = &mut self.control_data;
@@ -316,14 +414,27 @@ impl MissionRun {
         q0.copy_from_slice(self.sim.q());
         v0.copy_from_slice(self.sim.v());
         let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
-            let out = e.controller.compute(model, control_data, provider, t, q, v, zero)?;
+            let out = e.law.compute(model, control_data, provider, t, q, v, zero)?;
             tau.copy_from_slice(&out.tau[..tau.len()]);
             match hook.as_mut() {
                 Some(h) => h(t, q, v, tau),
                 None => Ok(()),
             }
         };
-        self.sim.step(&mut law).map_err(|source| MissionError::Step { t_s: t, source })?;
+        let compliant = self.capture.as_ref().is_some_and(Capture::is_compliant);
+        let rigidified = match self.capture.as_mut().filter(|_| compliant) {
+            Some(c) => {
+                c.step_compliant(&mut self.sim, self.environment.as_ref(), self.mission.end_effector(), &mut law)
+            }
+            None => self.sim.step(&mut law).map(|()| false),
+        }
+        .map_err(|source| MissionError::Step { t_s: t, source })?;
+        if rigidified {
+            self.stack = Some(Box::new(self.sim.model().clone()));
+        }
+        if let Some(c) = self.capture.as_mut().filter(|_| !compliant) {
+            c.step_free(t, self.sim.dt()).map_err(|source| MissionError::Step { t_s: t, source })?;
+        }
         let finite = self.sim.q().iter().chain(self.sim.v()).all(|x| x.is_finite());
         if let Some(cause) = divergence(self.sim.q(), self.sim.v()).filter(|_| finite) {
             let t_s = self.sim.t();
@@ -343,11 +454,17 @@ impl MissionRun {
 
     /// The summary and series so far (the final ones once finished).
     pub fn summary(&self) -> (Summary, Series) {
-        self.metrics.clone().finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration))
+        let (mut summary, series) =
+            self.metrics.clone().finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration));
+        summary.capture = self.capture.as_ref().map(|c| c.summary().clone());
+        (summary, series)
     }
 
     /// The summary and series, consuming the run.
     pub fn finish(self) -> (Summary, Series) {
-        self.metrics.finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration))
+        let capture = self.capture.as_ref().map(|c| c.summary().clone());
+        let (mut summary, series) = self.metrics.finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration));
+        summary.capture = capture;
+        (summary, series)
     }
 }

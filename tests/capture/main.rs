@@ -6,4 +6,5 @@
 mod common;
 mod free_target;
 mod grasp;
+mod mission;
 mod stack_urdf;

@@ -136,6 +136,7 @@ pub fn run_scenario<'py>(
     for (k, v) in value.as_object().into_iter().flatten() {
         match v {
             serde_json::Value::String(s) => d.set_item(k, s)?,
+            serde_json::Value::Bool(b) => d.set_item(k, *b)?,
             other => d.set_item(k, other.as_f64())?,
         }
     }

@@ -85,7 +85,11 @@ fn check_named_tables(key: &str, value: &Value) -> Result<(), ScenarioError> {
     };
     for (name, entry) in named {
         let Value::Table(entry) = entry else {
-            return Err(ScenarioError::WrongType { key: format!("{key}.{name}"), expected: "a table", value: show(entry) });
+            return Err(ScenarioError::WrongType {
+                key: format!("{key}.{name}"),
+                expected: "a table",
+                value: show(entry),
+            });
         };
         if let Some(unknown) = entry.keys().find(|leaf| !FIELDS.iter().any(|f| f.key == format!("{key}.<name>.{leaf}")))
         {
@@ -392,6 +396,12 @@ pub fn check_together(s: &Scenario) -> Result<(), ScenarioError> {
                 quote_number(s.base.end_time),
                 quote_number(s.base.start_time)
             ),
+        );
+    }
+    if s.capture.close_time.is_some() && (s.target.dynamics != "free" || s.arm.task != "grasp") {
+        return fail(
+            vec!["capture.close_time", "target.dynamics", "arm.task"],
+            "`capture.close_time` needs `target.dynamics` = \"free\" and `arm.task` = \"grasp\"".into(),
         );
     }
     for (k, pair) in s.mode.switches.windows(2).enumerate() {

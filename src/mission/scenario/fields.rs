@@ -99,6 +99,8 @@ pub struct Field {
 
 /// Mode names accepted in scenario files.
 pub const MODE_NAMES: [&str; 3] = ["controlled_floating", "free_flying", "free_floating"];
+/// Target dynamics names.
+pub const TARGET_DYNAMICS: [&str; 2] = ["prescribed", "free"];
 /// Arm task names.
 pub const TASK_NAMES: [&str; 3] = ["grasp", "hold", "joints"];
 
@@ -222,6 +224,40 @@ pub const FIELDS: &[Field] = &[
     ),
     field("target.grasp_point", vec3(Ge(-100.0), Ge(100.0)), "m", "Grasp point in the target body frame."),
     field("target.size", vec3(Gt(0.0), Ge(100.0)), "m", "Box size of the target, for drawing."),
+    field(
+        "target.dynamics",
+        Kind::Choice(&TARGET_DYNAMICS),
+        "",
+        "Kinematic tumble at the constant `target.angular_velocity`, or a free rigid body under the environment.",
+    ),
+    field("target.mass", real(Gt(0.0), Ge(1.0e7)), "kg", "Mass of the free target."),
+    field("target.inertia", vec3(Gt(0.0), Ge(1.0e9)), "kg m^2", "Moments `[Ixx, Iyy, Izz]` about the target CoM, body axes."),
+    field(
+        "target.inertia_products",
+        vec3(Ge(-1.0e9), Ge(1.0e9)),
+        "kg m^2",
+        "Products `[Ixy, Ixz, Iyz]` of the inertia about the target CoM, body axes.",
+    ),
+    optional(
+        "capture.close_time",
+        real(Ge(0.0), Ge(MAX_TIME_S)),
+        "s",
+        "the gripper stays open",
+        "Time the gripper is commanded closed (needs a free target and the grasp task).",
+    ),
+    field("capture.position_tolerance", real(Gt(0.0), Ge(10.0)), "m", "Capture envelope: end effector to grasp point."),
+    field("capture.speed_tolerance", real(Gt(0.0), Ge(10.0)), "m/s", "Capture envelope: relative speed at contact."),
+    field("capture.rate_tolerance", real(Gt(0.0), Ge(MAX_SPIN)), "rad/s", "Capture envelope: relative angular rate."),
+    field("capture.stiffness", real(Ge(0.0), Ge(1.0e9)), "N/m", "Translational stiffness of the compliant grasp."),
+    field("capture.damping", real(Ge(0.0), Ge(1.0e9)), "N s/m", "Translational damping of the compliant grasp."),
+    field("capture.angular_stiffness", real(Ge(0.0), Ge(1.0e9)), "N m/rad", "Rotational stiffness of the grasp."),
+    field("capture.angular_damping", real(Ge(0.0), Ge(1.0e9)), "N m s/rad", "Rotational damping of the grasp."),
+    field("capture.max_force", real(Gt(0.0), Ge(1.0e9)), "N", "Largest grasp force; above it the grasp slips."),
+    field("capture.max_torque", real(Gt(0.0), Ge(1.0e9)), "N m", "Largest grasp torque; above it the grasp slips."),
+    field("capture.rigid_after", real(Gt(0.0), Ge(MAX_TIME_S)), "s", "Duration of the compliant phase before the grasp is rigid."),
+    field("capture.compliant_dt", real(Gt(0.0), Ge(1.0)), "s", "Largest integration substep of the compliant grasp."),
+    field("capture.detumble_gain", real(Gt(0.0), Ge(MAX_RATE)), "1/s", "Base velocity gain of the controlled-floating detumble."),
+    field("capture.detumbled_rate", real(Gt(0.0), Ge(MAX_SPIN)), "rad/s", "Stack angular rate below which it counts as detumbled."),
     field("mode.initial", Kind::Choice(&MODE_NAMES), "", "Operation mode at t = 0."),
     field("mode.switches[].t", real(Ge(0.0), Ge(MAX_TIME_S)), "s", "Time of a mode switch (switches in time order)."),
     field("mode.switches[].mode", Kind::Choice(&MODE_NAMES), "", "Mode from that time on."),

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
 pub use error::ScenarioError;
-pub use fields::{Field, Kind, Limit, FIELDS, MAX_STEP_TIMES_RATE, MODE_NAMES, TASK_NAMES};
+pub use fields::{Field, Kind, Limit, FIELDS, MAX_STEP_TIMES_RATE, MODE_NAMES, TARGET_DYNAMICS, TASK_NAMES};
 pub use reference::scenario_reference_markdown;
 
 /// Largest scenario file or text accepted, in bytes.
@@ -37,6 +37,8 @@ pub struct Scenario {
     pub environment: EnvironmentSpec,
     /// The target spacecraft and its grasp point.
     pub target: TargetSpec,
+    /// Gripper, grasp and detumble.
+    pub capture: CaptureSpec,
     /// Operation mode schedule.
     pub mode: ModeSpec,
     /// Base trajectory (controlled-floating reference).
@@ -140,6 +142,14 @@ pub struct TargetSpec {
     pub grasp_point: [f64; 3],
     /// Box size for drawing (m).
     pub size: [f64; 3],
+    /// `"prescribed"` (constant tumble) or `"free"` (rigid body under the environment).
+    pub dynamics: String,
+    /// Mass of the free target (kg).
+    pub mass: f64,
+    /// Moments of inertia `[Ixx, Iyy, Izz]` about the CoM, body axes (kg m²).
+    pub inertia: [f64; 3],
+    /// Products of inertia `[Ixy, Ixz, Iyz]` about the CoM, body axes (kg m²).
+    pub inertia_products: [f64; 3],
 }
 
 impl Default for TargetSpec {
@@ -149,6 +159,66 @@ impl Default for TargetSpec {
             angular_velocity: [0.0, 0.0, 0.2f64.to_radians()],
             grasp_point: [0.0, -0.95, 0.0],
             size: [1.5, 1.5, 1.5],
+            dynamics: "prescribed".into(),
+            mass: 300.0,
+            inertia: [110.0, 120.0, 130.0],
+            inertia_products: [0.0, 0.0, 0.0],
+        }
+    }
+}
+
+/// `[capture]`: gripper command, capture envelope, compliant grasp and detumble
+/// (docs/capture.md).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct CaptureSpec {
+    /// Time the gripper is commanded closed (s); `None`: it stays open.
+    pub close_time: Option<f64>,
+    /// Largest end-effector-to-grasp-point distance at contact (m).
+    pub position_tolerance: f64,
+    /// Largest relative speed at contact (m/s).
+    pub speed_tolerance: f64,
+    /// Largest relative angular rate at contact (rad/s).
+    pub rate_tolerance: f64,
+    /// Translational stiffness (N/m).
+    pub stiffness: f64,
+    /// Translational damping (N s/m).
+    pub damping: f64,
+    /// Rotational stiffness (N m/rad).
+    pub angular_stiffness: f64,
+    /// Rotational damping (N m s/rad).
+    pub angular_damping: f64,
+    /// Force limit of the grasp (N).
+    pub max_force: f64,
+    /// Torque limit of the grasp (N m).
+    pub max_torque: f64,
+    /// Duration of the compliant phase (s).
+    pub rigid_after: f64,
+    /// Largest integration substep of the compliant phase (s).
+    pub compliant_dt: f64,
+    /// Base velocity gain of the detumble (1/s).
+    pub detumble_gain: f64,
+    /// Stack rate counted as detumbled (rad/s).
+    pub detumbled_rate: f64,
+}
+
+impl Default for CaptureSpec {
+    fn default() -> Self {
+        Self {
+            close_time: None,
+            position_tolerance: 0.05,
+            speed_tolerance: 0.05,
+            rate_tolerance: 0.1,
+            stiffness: 1000.0,
+            damping: 200.0,
+            angular_stiffness: 10.0,
+            angular_damping: 2.0,
+            max_force: 200.0,
+            max_torque: 100.0,
+            rigid_after: 2.0,
+            compliant_dt: 5e-4,
+            detumble_gain: 0.2,
+            detumbled_rate: 0.01f64.to_radians(),
         }
     }
 }
@@ -357,6 +427,7 @@ impl Default for Scenario {
             orbit: OrbitSpec::default(),
             environment: EnvironmentSpec::default(),
             target: TargetSpec::default(),
+            capture: CaptureSpec::default(),
             mode: ModeSpec::default(),
             base: BaseSpec::default(),
             arm: ArmSpec::default(),
@@ -381,6 +452,39 @@ impl Scenario {
         s.arm.reach_end = 45.0;
         s.simulation.duration = 60.0;
         s
+    }
+
+    /// The built-in `capture-detumble` case (docs/capture.md#capture-detumble): from stand-off
+    /// the arm reaches the grasp point of a free 400 kg target tumbling at 3 deg/s, the gripper
+    /// closes at the end of the reach, the compliant grasp becomes rigid after 2 s and the
+    /// stack is detumbled in controlled-floating mode.
+    pub fn capture_detumble() -> Self {
+        let mut s = Self { name: "capture-detumble".into(), ..Self::default_capture() };
+        let rate = 3f64.to_radians();
+        s.arm.reach_start = 5.0;
+        s.arm.reach_end = 45.0;
+        // The grasp point faces the servicer (−y) when the reach ends.
+        let (sin, cos) = (-0.5 * rate * s.arm.reach_end).sin_cos();
+        s.target.attitude = [0.0, 0.0, sin, cos];
+        s.target.angular_velocity = [0.0, 0.0, rate];
+        s.target.dynamics = "free".into();
+        s.target.mass = 400.0;
+        s.target.inertia = [180.0, 200.0, 220.0];
+        s.capture.close_time = Some(s.arm.reach_end);
+        s.simulation.duration = 90.0;
+        // The heavy stack under saturated base torque needs the shorter step.
+        s.simulation.dt = 0.005;
+        s.simulation.log_every = 20;
+        s
+    }
+
+    /// The built-in scenario called `name` (`"default"`, `"capture-detumble"`), if any.
+    pub fn built_in(name: &str) -> Option<Self> {
+        match name {
+            "default" => Some(Self::default()),
+            "capture-detumble" => Some(Self::capture_detumble()),
+            _ => None,
+        }
     }
 
     /// Parses TOML text, checking every key (see [`FIELDS`]); `base_dir` resolves relative
