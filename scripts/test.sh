@@ -57,6 +57,12 @@ target/release/cfsr run --scenario capture-detumble --quiet --mcap target/captur
 step "CLI reliability: closed pipes and full disks, SIGINT/SIGTERM/SIGKILL during runs, output path rules, run limits, streaming eval (docs/reliability.md)"
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/cli
 
+step "campaigns: the 1000-run example campaign (runs.parquet, summary.json, report.html), read back with pyarrow; SIGKILL then --resume, SIGINT, flat memory in runs (docs/campaigns.md)"
+rm -rf target/campaign-example
+target/release/cfsr campaign examples/campaigns/capture_dispersions.toml --out target/campaign-example --quiet
+.venv/bin/python -c "import pyarrow.parquet as pq, json; assert pq.read_table('target/campaign-example/runs.parquet').column('run').to_pylist() == list(range(1000)); print(json.load(open('target/campaign-example/summary.json'))['success_rate_ci95'])"
+CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/campaign
+
 step "Python package: one wheel (maturin, abi3) into .venv and a clean venv without Rust (import cfsr, cfsr script, python -m cfsr, SIGINT), mypy.stubtest; pytest against Pinocchio"
 tests/packaging/check_wheel.sh
 .venv/bin/python -m pytest -q tests/python
