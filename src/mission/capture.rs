@@ -18,6 +18,9 @@ use crate::core::{
 };
 use crate::sim::Simulator;
 
+/// The servicer's control law `(t, q, v, tau)` during the compliant grasp.
+pub(super) type ServicerLaw<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), Error> + 'a;
+
 /// Standard gravity for the propellant of each phase (m/s²).
 const G0: f64 = 9.80665;
 
@@ -319,7 +322,7 @@ impl Capture {
         sim: &mut Simulator,
         environment: Option<&Environment>,
         end_effector: usize,
-        law: &mut super::ControlHook<'_>,
+        law: &mut ServicerLaw<'_>,
     ) -> Result<bool, Error> {
         let Phase::Compliant { grasp, since_s } = self.phase else {
             return Ok(false);

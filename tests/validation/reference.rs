@@ -52,6 +52,8 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
     s.arm.joint_targets = Some(vec![0.1; 7]);
     s.limits.joint_torque = Some(10.0);
     s.output.mcap = Some("run.mcap".into());
+    s.target.dynamics = "free".into();
+    s.capture.close_time = Some(45.0);
     s.mode.switches.push(ModeSwitch { t: 10.0, mode: "free_floating".into() });
     let table: toml::Table = toml::from_str(&s.to_toml()).unwrap();
     let mut serialised = BTreeSet::new();
