@@ -680,6 +680,27 @@ impl Robot {
         };
         render::render(self, py, q, request)
     }
+
+    /// Renders the configurations ``qs`` (each (nq,), in time order) as an animation: an
+    /// (n, height, width, 4) uint8 RGBA array of frames seen by one camera fitted to all of
+    /// them, the end-effector trail growing; with ``gif`` also a looping animated GIF at
+    /// ``fps`` frames per second there (in a notebook: ``IPython.display.Image(filename=gif)``).
+    /// Shapes and ``urdf`` as in ``render``.
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (qs, fps=10.0, width=480, height=360, view="iso", urdf=None, gif=None))]
+    fn animate<'py>(
+        &self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+        fps: f64,
+        width: u32,
+        height: u32,
+        view: &str,
+        urdf: Option<PathBuf>,
+        gif: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, numpy::PyArray4<u8>>> {
+        render::animate(self, py, qs, fps, width, height, view, urdf, gif)
+    }
 }
 
 impl Robot {

@@ -92,7 +92,80 @@ pub(crate) fn render<'py>(
         camera: r.camera.map(camera).transpose()?,
         scene,
     };
-    let drawn = match &r.urdf {
+    let drawn = drawn_robot(robot, r.urdf.as_deref())?;
+    let image = py.detach(|| with_renderer(|renderer| render_configuration(renderer, &drawn, &q, &options)));
+    let image = image.map_err(viz_err)?;
+    let (w, h) = (image.width() as usize, image.height() as usize);
+    Array3::from_shape_vec((h, w, 4), image.rgba().to_vec())
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// `f` with the process's renderer (created on first use).
+fn with_renderer<T>(f: impl FnOnce(&Renderer) -> Result<T, VizError>) -> Result<T, VizError> {
+    let mut guard = RENDERER.lock().unwrap_or_else(|p| p.into_inner());
+    if guard.is_none() {
+        *guard = Some(Renderer::new()?);
+    }
+    match guard.as_ref() {
+        Some(renderer) => f(renderer),
+        None => Err(VizError::Device("renderer unavailable".into())),
+    }
+}
+
+/// `Robot.animate`: frames of the configurations `qs` (one camera, the end-effector trail
+/// growing) as an (n, height, width, 4) uint8 array, also written as an animated GIF at `fps`
+/// to `gif` when given.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn animate<'py>(
+    robot: &Robot,
+    py: Python<'py>,
+    qs: &Bound<'py, PyAny>,
+    fps: f64,
+    width: u32,
+    height: u32,
+    view: &str,
+    urdf: Option<PathBuf>,
+    gif: Option<PathBuf>,
+) -> PyResult<Bound<'py, numpy::PyArray4<u8>>> {
+    let nq = robot.model.nq();
+    let mut configurations = Vec::new();
+    for (k, q) in qs.try_iter()?.enumerate() {
+        let mut buf = [0.0; MAX_NQ];
+        configurations.push(vector(&q?, &format!("qs[{k}]"), nq, &mut buf)?.to_vec());
+    }
+    if configurations.is_empty() {
+        return Err(PyValueError::new_err("qs holds no configuration"));
+    }
+    if !(fps.is_finite() && fps > 0.0) {
+        return Err(PyValueError::new_err(format!("fps {fps} is not a positive number")));
+    }
+    let options = FrameOptions {
+        width,
+        height,
+        view: view.parse::<View>().map_err(viz_err)?,
+        camera: None,
+        scene: SceneOptions { lvlh_axes: false, ..SceneOptions::default() },
+    };
+    let drawn = drawn_robot(robot, urdf.as_deref())?;
+    let frames = py
+        .detach(|| with_renderer(|renderer| cfsr::render::render_frames(renderer, &drawn, &configurations, &options)));
+    let frames = frames.map_err(viz_err)?;
+    if let Some(path) = &gif {
+        let bytes = cfsr::render::cfsr_viz::encode_gif(&frames, fps).map_err(viz_err)?;
+        cfsr::output_file::write_file(path, &bytes).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    }
+    let (w, h) = (width as usize, height as usize);
+    let pixels: Vec<u8> = frames.iter().flat_map(|f| f.rgba().iter().copied()).collect();
+    numpy::ndarray::Array4::from_shape_vec((frames.len(), h, w, 4), pixels)
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// The robot drawn with the visuals of `urdf` (which must describe the same robot), else
+/// with shapes derived from its model.
+fn drawn_robot(robot: &Robot, urdf: Option<&std::path::Path>) -> PyResult<RenderRobot> {
+    Ok(match urdf {
         Some(path) => {
             if !path.is_file() {
                 return Err(PyFileNotFoundError::new_err(format!("{}: no such file", path.display())));
@@ -112,20 +185,5 @@ pub(crate) fn render<'py>(
             let visuals = RobotVisuals::from_model(&model).map_err(viz_err)?;
             RenderRobot { model, visuals, notes: Vec::new() }
         }
-    };
-    let image = py.detach(|| {
-        let mut guard = RENDERER.lock().unwrap_or_else(|p| p.into_inner());
-        if guard.is_none() {
-            *guard = Some(Renderer::new()?);
-        }
-        match guard.as_ref() {
-            Some(renderer) => render_configuration(renderer, &drawn, &q, &options),
-            None => Err(VizError::Device("renderer unavailable".into())),
-        }
-    });
-    let image = image.map_err(viz_err)?;
-    let (w, h) = (image.width() as usize, image.height() as usize);
-    Array3::from_shape_vec((h, w, 4), image.rgba().to_vec())
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    })
 }

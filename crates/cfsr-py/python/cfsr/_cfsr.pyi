@@ -161,6 +161,19 @@ class Robot:
         camera: focal length (height/2)/tan(fov_y/2) pixels, principal point at the centre.
         ``urdf`` draws that file's visuals (same robot) instead of the model-derived shapes.
         RuntimeError without a graphics adapter; ValueError for bad sizes or arguments."""
+    def animate(
+        self,
+        qs: _ArrayLike,
+        fps: float = 10.0,
+        width: int = 480,
+        height: int = 360,
+        view: Literal["iso", "radial", "along-track", "orbit-normal"] = "iso",
+        urdf: Optional[Union[str, "os.PathLike[str]"]] = None,
+        gif: Optional[Union[str, "os.PathLike[str]"]] = None,
+    ) -> npt.NDArray[np.uint8]:
+        """(n, height, width, 4) uint8 frames of the configurations qs (time order) seen by one
+        fitted camera, the end-effector trail growing; with ``gif`` also a looping animated GIF
+        at ``fps`` there (notebooks: ``IPython.display.Image(filename=gif)``)."""
 
 class _OrbitState(TypedDict):
     position_eci: _F64
