@@ -76,6 +76,18 @@ pub struct Series {
     pub base_displacement_m: Vec<f64>,
     /// |F_b| (N).
     pub base_force_n: Vec<f64>,
+    /// Free target's CoM position (m, LVLH) per step; empty with a prescribed target.
+    pub target_position_m: Vec<[f64; 3]>,
+    /// Free target's attitude, target body → LVLH, `[x, y, z, w]`.
+    pub target_quaternion_xyzw: Vec<[f64; 4]>,
+    /// Free target's CoM velocity relative to LVLH, LVLH axes (m/s).
+    pub target_velocity_mps: Vec<[f64; 3]>,
+    /// Free target's angular velocity relative to LVLH, LVLH axes (rad/s).
+    pub target_angular_velocity_radps: Vec<[f64; 3]>,
+    /// Compliant-grasp force on the target, LVLH axes (N; zero when not engaged).
+    pub grasp_force_n: Vec<[f64; 3]>,
+    /// Compliant-grasp moment on the target about the end-effector origin, LVLH axes (N m).
+    pub grasp_torque_nm: Vec<[f64; 3]>,
 }
 
 /// Accumulates the metrics step by step.

@@ -367,6 +367,17 @@ impl MissionRun {
         let reference = law.base_reference(t);
         let last = self.step == self.steps;
         self.metrics.add(t, dt, q, &out, &end_effector_t, &grasp_point_t, reference.as_ref(), &arm_reaction_b, last)?;
+        if let Some(b) = &target {
+            let series = &mut self.metrics.series;
+            let (r, q_tc) = (b.position_t(), b.attitude_tc().coords);
+            series.target_position_m.push([r.x, r.y, r.z]);
+            series.target_quaternion_xyzw.push([q_tc.x, q_tc.y, q_tc.z, q_tc.w]);
+            series.target_velocity_mps.push(b.velocity_t().into());
+            series.target_angular_velocity_radps.push(b.angular_velocity_t().into());
+            let wrench = self.capture.as_ref().and_then(|c| c.wrench());
+            series.grasp_force_n.push(wrench.map_or([0.0; 3], |w| w.force_t.into()));
+            series.grasp_torque_nm.push(wrench.map_or([0.0; 3], |w| w.torque_t.into()));
+        }
         if let Some(c) = self.capture.as_mut() {
             let force_n = out.tau[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
             c.record((t, if last { 0.0 } else { dt }), force_n, model, &mut self.control_data, (q, v))?;

@@ -11,7 +11,7 @@ fn capture_detumble_captures_and_detumbles_within_its_limits() {
     let s = Scenario::capture_detumble();
     let mission = Mission::new(&s).unwrap();
     let mut rates = Vec::new();
-    let (summary, _) = mission
+    let (summary, series) = mission
         .run(None, &mut |sample| {
             if let Some(t) = sample.target {
                 rates.push((sample.t, t.angular_velocity_t().norm()));
@@ -34,6 +34,16 @@ fn capture_detumble_captures_and_detumbles_within_its_limits() {
     let before = rates.iter().find(|(t, _)| *t > 1.0).unwrap().1;
     assert!((before.to_degrees() - 3.0).abs() < 0.01, "target rate {} deg/s before capture", before.to_degrees());
     assert!(c.propellant_detumble_kg > 0.0 && c.propellant_approach_kg > 0.0);
+    // Per-step target series, and the grasp wrench only while the grasp is compliant.
+    assert_eq!(series.target_position_m.len(), series.t.len());
+    assert_eq!(series.target_quaternion_xyzw.len(), series.t.len());
+    let norm = |f: &[f64; 3]| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    let engaged: Vec<f64> =
+        series.t.iter().zip(&series.grasp_force_n).filter(|(_, f)| norm(f) > 0.0).map(|(t, _)| *t).collect();
+    assert!(!engaged.is_empty(), "no grasp wrench in the series");
+    assert!(engaged.iter().all(|t| (t_capture..=t_capture + s.capture.rigid_after).contains(t)));
+    let sampled = series.grasp_force_n.iter().map(norm).fold(0.0, f64::max);
+    assert!(sampled <= c.peak_grasp_force_n * (1.0 + 1e-12));
     let l = &s.limits;
     let limits = Limits { base_force: l.base_force.unwrap(), base_torque: l.base_torque.unwrap(), ..Limits::default() };
     assert!(summary.max_base_force_n <= limits.base_force * (1.0 + 1e-12));

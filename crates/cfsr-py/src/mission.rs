@@ -10,7 +10,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{array1, vector};
+use crate::convert::{array1, array2_from_vec, vector};
 
 /// Placeholder core error after the Python controller raised (its exception is re-raised).
 const CONTROLLER_FAILED: Error = Error::NonFinite { what: "tau returned by controller", index: 0 };
@@ -74,7 +74,10 @@ fn check_size(scenario: &Scenario, logged: bool) -> PyResult<()> {
 /// Returns the summary keys of ``cfsr run --summary`` (``mode``, ``duration_s``,
 /// ``final_ee_error_m``, ``base_delta_v_mps``, ``propellant_kg``, ``max_base_force_n``,
 /// ``max_joint_torque_nm``, ...) plus ``series``: a dict of numpy arrays ``t`` (s),
-/// ``ee_error_m``, ``base_displacement_m``, ``base_force_n`` per step.
+/// ``ee_error_m``, ``base_displacement_m``, ``base_force_n`` per step; with a free target
+/// (``"capture-detumble"``, docs/capture.md) also ``target_position``, ``target_quaternion``
+/// (xyzw), ``target_velocity``, ``target_angular_velocity``, ``grasp_force`` and
+/// ``grasp_torque`` (one row per step, LVLH axes) and the capture metrics.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, *, path=None, mode=None, mcap=None, controller=None, allow_large=false))]
 pub fn run_scenario<'py>(
@@ -90,6 +93,7 @@ pub fn run_scenario<'py>(
         (Some(_), Some(_)) => return Err(PyValueError::new_err("give `scenario` text or `path`, not both")),
         (None, Some(p)) => Scenario::from_file(p),
         (Some("capture"), None) => Ok(Scenario::default_capture()),
+        (Some("capture-detumble"), None) => Ok(Scenario::capture_detumble()),
         (Some(text), None) => Scenario::from_toml(text, None),
         (None, None) => Ok(Scenario::default()),
     }
@@ -145,6 +149,17 @@ pub fn run_scenario<'py>(
     s.set_item("ee_error_m", array1(py, &series.ee_error_m))?;
     s.set_item("base_displacement_m", array1(py, &series.base_displacement_m))?;
     s.set_item("base_force_n", array1(py, &series.base_force_n))?;
+    // The free target (docs/capture.md): one row per step, LVLH axes.
+    let rows = |x: &[[f64; 3]]| array2_from_vec(py, x.len(), 3, x.iter().flatten().copied().collect());
+    if !series.target_position_m.is_empty() {
+        s.set_item("target_position", rows(&series.target_position_m))?;
+        let q: Vec<f64> = series.target_quaternion_xyzw.iter().flatten().copied().collect();
+        s.set_item("target_quaternion", array2_from_vec(py, series.target_quaternion_xyzw.len(), 4, q))?;
+        s.set_item("target_velocity", rows(&series.target_velocity_mps))?;
+        s.set_item("target_angular_velocity", rows(&series.target_angular_velocity_radps))?;
+        s.set_item("grasp_force", rows(&series.grasp_force_n))?;
+        s.set_item("grasp_torque", rows(&series.grasp_torque_nm))?;
+    }
     d.set_item("series", s)?;
     Ok(d)
 }
