@@ -40,7 +40,7 @@ pub fn base_placement(model: &Model, q: &[f64]) -> Result<Se3> {
                 &[c, s] => crate::math::sqrt(c * c + s * s),
                 _ => f64::NAN,
             };
-            if !((n - 1.0).abs() <= QUATERNION_NORM_TOLERANCE) {
+            if n.is_nan() || (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
                 let joint = model.joint_names().get(k).copied().unwrap_or_default();
                 return Err(Error::ContinuousJointNotUnit { joint, norm: n });
             }

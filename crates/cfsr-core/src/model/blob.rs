@@ -301,7 +301,28 @@ fn crc32(bytes: &[u8]) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robots::default_servicer;
+
+    /// A base with a revolute, a continuous and a prismatic joint (a branch) and two frames.
+    fn sample_model() -> Result<Model> {
+        let inertia = Matrix3::from_diagonal(&Vector3::new(0.3, 0.4, 0.5));
+        let body = |name: &str, mass: f64| Body::new(&Name::new(name)?, mass, Vector3::new(0.01, -0.02, 0.1), inertia);
+        let mut model = Model::new("test_robot", "bus", body("bus", 50.0)?)?;
+        let placement = Se3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, 0.3));
+        let joint = |kind, parent| Joint {
+            kind,
+            parent,
+            placement,
+            axis: Vector3::new(0.0, 0.6, 0.8),
+            limits: JointLimits { lower: -1.0, upper: 2.0, velocity: 0.5, effort: 10.0 },
+            damping: 0.1,
+        };
+        model.add_frame("mount", 0, placement)?;
+        let b1 = model.add_joint("j1", joint(JointKind::Revolute, 0), "l1", body("l1", 3.0)?)?;
+        model.add_joint("j2", joint(JointKind::Continuous, b1), "l2", body("l2", 2.0)?)?;
+        model.add_frame("tool", b1, placement)?;
+        model.add_joint("j3", joint(JointKind::Prismatic, 0), "l3", body("l3", 1.0)?)?;
+        Ok(model)
+    }
 
     /// zlib's check value of the CRC-32 ("123456789" → 0xCBF43926).
     #[test]
@@ -309,10 +330,10 @@ mod tests {
         assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
     }
 
-    /// Decoding the servicer's blob gives back every body, joint and frame bit for bit.
+    /// Decoding a blob gives back every body, joint and frame bit for bit.
     #[test]
     fn servicer_round_trips_exactly() {
-        let model = default_servicer().unwrap();
+        let model = sample_model().unwrap();
         let mut buf = [0; MAX_BLOB_BYTES];
         let len = model.to_blob(&mut buf).unwrap();
         let back = Model::from_blob(&buf[..len]).unwrap();
@@ -328,7 +349,7 @@ mod tests {
     /// Every truncation, every flipped bit and a short buffer fail with an error value.
     #[test]
     fn damaged_blobs_and_short_buffers_are_refused() {
-        let model = default_servicer().unwrap();
+        let model = sample_model().unwrap();
         let mut buf = [0; MAX_BLOB_BYTES];
         let len = model.to_blob(&mut buf).unwrap();
         for cut in 0..len {
@@ -345,7 +366,7 @@ mod tests {
     /// A well-formed blob (valid CRC) whose robot breaks a builder rule fails with that rule.
     #[test]
     fn invalid_robot_in_a_valid_blob_is_refused() {
-        let model = default_servicer().unwrap();
+        let model = sample_model().unwrap();
         let mut buf = [0; MAX_BLOB_BYTES];
         let len = model.to_blob(&mut buf).unwrap();
         // The base mass is the first f64 after the magic and the two names.
