@@ -23,16 +23,18 @@ fi
 rustup target add thumbv7em-none-eabihf >/dev/null
 
 cd "$ROOT/firmware"
+# Not --locked: the build script depends on the facade, so a dependency added to the root
+# manifest changes firmware/Cargo.lock too (as for fuzz/).
 ELF="$ROOT/firmware/target/thumbv7em-none-eabihf/release/cfsr-firmware"
 echo "-- build: host, then the firmware with its panics linked, to list the panic paths left"
-cargo build --quiet --release --locked
+cargo build --quiet --release
 CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="--cfg cfsr_find_panics" \
-    cargo build --quiet --release --locked --target thumbv7em-none-eabihf
+    cargo build --quiet --release --target thumbv7em-none-eabihf
 "$PYTHON" "$ROOT/tests/onboard/panic_paths.py" "$ELF" "$ROOT" >"$OUT/panic_paths.txt"
 "$PYTHON" "$ROOT/tests/onboard/check_panics.py" "$OUT/panic_paths.txt" "$ROOT/tests/onboard/panic_paths_allowed.txt"
 if [ ! -s "$OUT/panic_paths.txt" ]; then
     echo "-- build: the firmware (release, LTO, panic=abort) links only because no panic is reachable"
-    cargo build --quiet --release --locked --target thumbv7em-none-eabihf
+    cargo build --quiet --release --target thumbv7em-none-eabihf
 fi
 
 echo "-- run: host, then QEMU mps2-an386 with -icount shift=0 (one instruction per virtual ns)"
