@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use cfsr::core::Error;
-use cfsr::mission::{Mission, MissionError, RunObserver, Scenario, StepSample, MODE_NAMES};
+use cfsr::mission::{Mission, MissionError, RunObserver, RunRecord, Scenario, StepSample, MODE_NAMES};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -24,6 +24,8 @@ struct SignalCheck<'py> {
     py: Python<'py>,
     raised: Option<PyErr>,
     checked: Instant,
+    /// Every sample, for ``dataframe=True`` (the columns of ``cfsr run --series``).
+    record: Option<RunRecord>,
 }
 
 impl RunObserver for SignalCheck<'_> {
@@ -39,8 +41,11 @@ impl RunObserver for SignalCheck<'_> {
         })
     }
 
-    /// Samples are not needed here.
-    fn sample(&mut self, _sample: &StepSample) -> Result<(), MissionError> {
+    /// Keeps the sample when a table was asked for.
+    fn sample(&mut self, sample: &StepSample) -> Result<(), MissionError> {
+        if let Some(record) = self.record.as_mut() {
+            record.push(sample);
+        }
         Ok(())
     }
 }
@@ -78,8 +83,13 @@ fn check_size(scenario: &Scenario, logged: bool) -> PyResult<()> {
 /// (``"capture-detumble"``, docs/capture.md) also ``target_position``, ``target_quaternion``
 /// (xyzw), ``target_velocity``, ``target_angular_velocity``, ``grasp_force`` and
 /// ``grasp_torque`` (one row per step, LVLH axes) and the capture metrics.
+///
+/// With ``dataframe=True`` ``series`` is instead a ``pandas.DataFrame`` with one row per
+/// step and the columns of ``cfsr run --series`` (``t_s``, ``mode``, ``saturated``,
+/// ``base_r_T_x_m``, ..., docs/cli.md#run-outputs), in the same order.
 #[pyfunction]
-#[pyo3(signature = (scenario=None, *, path=None, mode=None, mcap=None, controller=None, allow_large=false))]
+#[pyo3(signature = (scenario=None, *, path=None, mode=None, mcap=None, controller=None, allow_large=false, dataframe=false))]
+#[allow(clippy::too_many_arguments)]
 pub fn run_scenario<'py>(
     py: Python<'py>,
     scenario: Option<&str>,
@@ -88,6 +98,7 @@ pub fn run_scenario<'py>(
     mcap: Option<PathBuf>,
     controller: Option<&Bound<'py, PyAny>>,
     allow_large: bool,
+    dataframe: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = match (scenario, &path) {
         (Some(_), Some(_)) => return Err(PyValueError::new_err("give `scenario` text or `path`, not both")),
@@ -106,7 +117,12 @@ pub fn run_scenario<'py>(
     if !allow_large {
         check_size(&scenario, mcap.is_some())?;
     }
-    let mut signals = SignalCheck { py, raised: None, checked: Instant::now() };
+    let record = if dataframe {
+        Some(RunRecord::new(Mission::new(&scenario).map_err(|e| PyValueError::new_err(e.to_string()))?.model()))
+    } else {
+        None
+    };
+    let mut signals = SignalCheck { py, raised: None, checked: Instant::now(), record };
     let result = match (controller, mcap) {
         (None, Some(file)) => cfsr::mission::run_logged(&scenario, &file, mode, &mut signals),
         (None, None) => Mission::new(&scenario).and_then(|m| m.run_observed(mode, None, &mut signals)),
@@ -160,8 +176,25 @@ pub fn run_scenario<'py>(
         s.set_item("grasp_force", rows(&series.grasp_force_n))?;
         s.set_item("grasp_torque", rows(&series.grasp_torque_nm))?;
     }
-    d.set_item("series", s)?;
+    match signals.record.take() {
+        Some(record) => d.set_item("series", table(py, &record)?)?,
+        None => d.set_item("series", s)?,
+    }
     Ok(d)
+}
+
+/// The steps of `record` as a ``pandas.DataFrame``: ``t_s``, ``mode``, ``saturated``, then the
+/// numeric columns, the columns of ``cfsr run --series``.
+fn table<'py>(py: Python<'py>, record: &RunRecord) -> PyResult<Bound<'py, PyAny>> {
+    let columns = PyDict::new(py);
+    let t: Vec<f64> = record.steps.iter().map(|s| s.t_s).collect();
+    columns.set_item("t_s", array1(py, &t))?;
+    columns.set_item("mode", record.steps.iter().map(|s| s.mode).collect::<Vec<_>>())?;
+    columns.set_item("saturated", record.steps.iter().map(|s| s.saturated).collect::<Vec<_>>())?;
+    for name in record.column_names().skip(1) {
+        columns.set_item(name, array1(py, &record.column(name).unwrap_or_default()))?;
+    }
+    py.import("pandas")?.getattr("DataFrame")?.call1((columns,))
 }
 
 /// The built-in default scenario as TOML text (every key).

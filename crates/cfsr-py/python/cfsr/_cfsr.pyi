@@ -351,9 +351,11 @@ def run_scenario(
     mcap: Optional[str] = None,
     controller: Optional[Callable[[float, _F64, _F64, _F64], _ArrayLike]] = None,
     allow_large: bool = False,
+    dataframe: bool = False,
 ) -> Dict[str, Any]:
     """Run a scenario (TOML text, "capture", a file via path, or the default approach and
-    capture); returns the summary metrics and a "series" dict of per-step arrays. Runs above
+    capture); returns the summary metrics and a "series" dict of per-step arrays (with
+    dataframe=True a pandas.DataFrame with the columns of ``cfsr run --series``). Runs above
     10^7 steps (or, with mcap, an estimated 2 GB log) raise ValueError unless allow_large."""
 
 def default_scenario() -> str:
