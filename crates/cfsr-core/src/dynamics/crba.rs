@@ -26,8 +26,9 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<MatrixNv
 /// configuration, into `data.mass_matrix`.
 pub(crate) fn crba_from_base_relative(model: &Model, data: &mut Data) {
     data.composite_inertias[0] = model.bodies()[0].inertia;
-    for (i, b) in model.bodies().iter().enumerate().skip(1) {
-        data.composite_inertias[i] = b.inertia.act(&data.base_relative[i]);
+    let bodies = data.composite_inertias.iter_mut().zip(model.bodies()).zip(&data.base_relative);
+    for ((composite, b), x) in bodies.skip(1) {
+        *composite = b.inertia.act(x);
     }
     let joints = model.joints();
     for (k, joint) in joints.iter().enumerate() {

@@ -39,27 +39,28 @@ pub fn hybrid_dynamics(
     compose_base_relative(model, data);
     crba_from_base_relative(model, data);
     let (h, m) = (&data.mass_matrix, &mut data.hybrid_factor);
-    // Free coordinates, compacted: H_FF a_F = tau_F − b_F − H_FP a_P.
-    let mut free = [0usize; MAX_NV];
-    let mut n_free = 0;
-    for k in (0..nv).filter(|&k| !prescribed[k]) {
-        free[n_free] = k;
-        n_free += 1;
-    }
+    // Free coordinates, compacted: H_FF a_F = tau_F − b_F − H_FP a_P. Enumerated afresh
+    // rather than stored; the `min` states their bound (k < nv <= MAX_NV) to the optimiser.
+    let free = || (0..nv).filter(|&k| !prescribed[k]).map(|k| k.min(MAX_NV - 1));
+    let n_free = free().count();
     let mut a = [0.0; MAX_NV];
-    for k in (0..nv).filter(|&k| prescribed[k]) {
-        a[k] = accel[k];
+    for ((ak, &x), &p) in a.iter_mut().zip(accel).zip(prescribed) {
+        if p {
+            *ak = x;
+        }
     }
     let mut rhs = [0.0; MAX_NV];
-    for (r, &i) in free[..n_free].iter().enumerate() {
-        rhs[r] = tau[i] - b[i] - (0..nv).filter(|&k| prescribed[k]).map(|k| h[(i, k)] * a[k]).sum::<f64>();
-        for (c, &j) in free[..n_free].iter().enumerate() {
-            m[r][c] = h[(i, j)];
+    for ((i, rhs_r), m_r) in free().zip(rhs.iter_mut()).zip(m.iter_mut()) {
+        *rhs_r = tau.get(i).copied().unwrap_or(0.0)
+            - b[i]
+            - (0..nv).filter(|&k| prescribed[k]).map(|k| h[(i, k)] * a[k]).sum::<f64>();
+        for (j, m_rc) in free().zip(m_r.iter_mut()) {
+            *m_rc = h[(i, j)];
         }
     }
     cholesky_solve(m, n_free, &mut rhs)?;
-    for (r, &i) in free[..n_free].iter().enumerate() {
-        a[i] = rhs[r];
+    for (i, &x) in free().zip(&rhs) {
+        a[i] = x;
     }
     for k in 0..nv {
         data.ddq[k] = a[k];
@@ -70,6 +71,8 @@ pub fn hybrid_dynamics(
 
 /// Solves `M x = rhs` in place for the symmetric positive-definite leading `n × n` block.
 fn cholesky_solve(m: &mut [[f64; MAX_NV]; MAX_NV], n: usize, rhs: &mut [f64; MAX_NV]) -> Result<()> {
+    // The block fits the storage (callers pass n <= nv): the `min` states it to the optimiser.
+    let n = n.min(MAX_NV);
     for j in 0..n {
         let d = m[j][j] - (0..j).map(|k| m[j][k] * m[j][k]).sum::<f64>();
         if d.is_nan() || d <= 0.0 {

@@ -61,7 +61,7 @@ fn rnea_impl<'d>(
     data.accelerations[0] = a0;
     let inertia0 = &bodies[0].inertia;
     data.forces[0] = inertia0.mul_motion(&a0) + v0.cross_force(&inertia0.mul_motion(&v0));
-    for (k, joint) in model.joints().iter().enumerate() {
+    for ((k, joint), body) in model.joints().iter().enumerate().zip(bodies.iter().skip(1)) {
         let i = k + 1;
         let x = &data.joint_placements[i];
         let (parent, rate) = (model.parent(i), v.get(6 + k).copied().unwrap_or(0.0));
@@ -71,7 +71,7 @@ fn rnea_impl<'d>(
         if let Some(a) = a {
             ai += joint.motion(a.get(6 + k).copied().unwrap_or(0.0));
         }
-        let inertia = &bodies[i].inertia;
+        let inertia = &body.inertia;
         data.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
         data.velocities[i] = vi;
         data.accelerations[i] = ai;
@@ -83,10 +83,11 @@ fn rnea_impl<'d>(
     }
     for (k, joint) in model.joints().iter().enumerate().rev() {
         let i = k + 1;
-        let fi = data.forces[i];
+        // Always present (k < n_joints < MAX_BODIES): the `get` states it to the optimiser.
+        let Some(&fi) = data.forces.get(i) else { continue };
         data.tau[6 + k] = joint.project_force(&fi);
         let to_parent = data.joint_placements[i].act_force(&fi);
-        data.forces[joint.parent] += to_parent;
+        data.forces[model.parent(i)] += to_parent;
     }
     let f0 = data.forces[0];
     write_public6(&mut data.tau.as_mut_slice()[..6], &f0.angular, &f0.linear);

@@ -3,7 +3,7 @@ use nalgebra::Vector3;
 use crate::{
     config::{base_placement, check_vector},
     spatial::{Motion, Se3},
-    Data, Model, Result,
+    Data, Model, Result, MAX_BODIES,
 };
 
 /// Base twist of the public `v` as a Featherstone motion `[ω; v]` (base coordinates).
@@ -48,8 +48,8 @@ pub(crate) fn compose_base_relative(model: &Model, data: &mut Data) {
 pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
     let base = update_joint_placements(model, data, q)?;
     data.placements[0] = base;
-    for (k, joint) in model.joints().iter().enumerate() {
-        data.placements[k + 1] = data.placements[joint.parent] * data.joint_placements[k + 1];
+    for k in 0..model.n_joints() {
+        data.placements[k + 1] = data.placements[model.parent(k + 1)] * data.joint_placements[k + 1];
     }
     Ok(base)
 }
@@ -59,7 +59,8 @@ pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) -> Re
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     update_placements(model, data, q)?;
     for (f, frame) in model.frames().iter().enumerate() {
-        data.frame_placements[f] = data.placements[frame.body] * frame.placement;
+        // Frames sit on existing bodies (the builder checks): the `min` states it to the optimiser.
+        data.frame_placements[f] = data.placements[frame.body.min(MAX_BODIES - 1)] * frame.placement;
     }
     Ok(())
 }
