@@ -46,7 +46,8 @@ pub(super) struct RawDispersion {
 pub(super) struct CampaignFile {
     /// Free-text name.
     pub name: String,
-    /// `default` or a scenario file (relative to the campaign file).
+    /// A built-in scenario name (`default`, `capture-detumble`) or a scenario file (relative
+    /// to the campaign file).
     pub scenario: String,
     /// Number of runs.
     pub runs: u64,

@@ -74,8 +74,9 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> CampaignError + '_ {
     move |source| CampaignError::Io { path: path.to_owned(), source }
 }
 
-/// The checkpoint parts in `dir`, in name order.
-fn parts(dir: &Path) -> Result<Vec<PathBuf>, CampaignError> {
+/// The checkpoint parts in `dir` with their first run, in run order (the name
+/// `part-FIRST-SEQ.parquet` carries the first run).
+fn parts(dir: &Path) -> Result<Vec<(u64, PathBuf)>, CampaignError> {
     let mut v = Vec::new();
     match std::fs::read_dir(dir) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(v),
@@ -84,8 +85,9 @@ fn parts(dir: &Path) -> Result<Vec<PathBuf>, CampaignError> {
             for e in entries {
                 let p = e.map_err(io(dir))?.path();
                 let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-                if name.starts_with("part-") && name.ends_with(".parquet") {
-                    v.push(p);
+                let first = name.strip_prefix("part-").and_then(|n| n.split('-').next()?.parse::<u64>().ok());
+                if let (Some(first), true) = (first, name.ends_with(".parquet")) {
+                    v.push((first, p));
                 }
             }
         }
@@ -111,10 +113,12 @@ fn open(path: &Path, columns: &[Column]) -> Result<crate::table::ParquetRows, Ca
     Ok(rows)
 }
 
-/// Writes `rows` (sorted by run) as the complete part file `path`.
-fn write_part(path: &Path, columns: &[Column], rows: &mut Vec<RunRow>) -> Result<(), CampaignError> {
+/// Writes `rows` (sorted by run) as the complete part number `seq` in `dir`.
+fn write_part(dir: &Path, seq: usize, columns: &[Column], rows: &mut Vec<RunRow>) -> Result<(), CampaignError> {
     rows.sort_by_key(|r| r.index);
-    let mut file = TableFile::create(path, Format::Parquet, columns)?;
+    let first = rows.first().map_or(0, |r| r.index);
+    let path = dir.join(format!("part-{first:020}-{seq:08}.parquet"));
+    let mut file = TableFile::create(&path, Format::Parquet, columns)?;
     for r in rows.iter() {
         file.push_row(&r.values)?;
     }
@@ -160,9 +164,9 @@ pub fn run_local(
         if runs_path.exists() {
             sources.push(runs_path.clone());
         }
-        sources.extend(existing.iter().cloned());
+        sources.extend(existing.iter().map(|(_, p)| p.clone()));
     } else {
-        for p in existing.drain(..) {
+        for (_, p) in existing.drain(..) {
             std::fs::remove_file(&p).map_err(io(&p))?;
         }
     }
@@ -209,21 +213,21 @@ pub fn run_local(
             state.failures += u64::from(row.status != RunStatus::Ok);
             buffer.push(row);
             if result.is_ok() && (buffer.len() >= part_rows || flushed.elapsed() >= Duration::from_secs(PART_SECONDS)) {
-                result = write_part(&parts_dir.join(format!("part-{seq:08}.parquet")), &columns, &mut buffer);
+                result = write_part(&parts_dir, seq, &columns, &mut buffer);
                 seq += 1;
                 flushed = Instant::now();
             }
             progress(&state);
         }
         if result.is_ok() && !buffer.is_empty() {
-            result = write_part(&parts_dir.join(format!("part-{seq:08}.parquet")), &columns, &mut buffer);
+            result = write_part(&parts_dir, seq, &columns, &mut buffer);
         }
         result
     });
     written?;
     let interrupted = stop();
     let (rows, data) = merge(campaign, &runs_path, &parts_dir, &columns)?;
-    for p in parts(&parts_dir)? {
+    for (_, p) in parts(&parts_dir)? {
         std::fs::remove_file(&p).map_err(io(&p))?;
     }
     let _ = std::fs::remove_dir(&parts_dir);
@@ -246,13 +250,12 @@ fn merge(
     parts_dir: &Path,
     columns: &[Column],
 ) -> Result<(u64, Collected), CampaignError> {
-    let mut paths = parts(parts_dir)?;
-    if runs_path.exists() {
-        paths.insert(0, runs_path.to_owned());
-    }
+    // Parts open only once the merge reaches their first run and close when read: memory
+    // holds the parts that overlap the current run, not all of them.
+    let mut pending: std::collections::VecDeque<(u64, PathBuf)> = parts(parts_dir)?.into();
     let mut sources = Vec::new();
-    for p in &paths {
-        let mut rows = open(p, columns)?;
+    if runs_path.exists() {
+        let mut rows = open(runs_path, columns)?;
         let first = rows.next().transpose()?;
         sources.push((rows, first));
     }
@@ -261,6 +264,19 @@ fn merge(
     let mut last: Option<u64> = None;
     let mut n = 0;
     loop {
+        sources.retain(|(_, head)| head.is_some());
+        let head_min = |sources: &[(crate::table::ParquetRows, Option<Vec<Value>>)]| {
+            sources.iter().filter_map(|(_, head)| head.as_deref().map(run_of)).min()
+        };
+        while let Some((first, _)) = pending.front() {
+            if head_min(&sources).is_some_and(|m| m < *first) {
+                break;
+            }
+            let Some((_, path)) = pending.pop_front() else { break };
+            let mut rows = open(&path, columns)?;
+            let first = rows.next().transpose()?;
+            sources.push((rows, first));
+        }
         let best = sources.iter().enumerate().filter_map(|(k, (_, head))| head.as_ref().map(|r| (run_of(r), k))).min();
         let Some((run, k)) = best else { break };
         let (rows, head) = &mut sources[k];

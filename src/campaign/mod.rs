@@ -117,9 +117,9 @@ impl Campaign {
     pub fn from_toml_str(text: &str, base_dir: &Path) -> Result<Campaign, CampaignError> {
         let f = file::parse(text)?;
         let scenario_err = |source| CampaignError::Scenario { key: "campaign.scenario".into(), source };
-        let scenario = match f.scenario.as_str() {
-            "default" => Scenario::default(),
-            path => Scenario::from_file(&base_dir.join(path)).map_err(scenario_err)?,
+        let scenario = match Scenario::built_in(&f.scenario) {
+            Some(built_in) => built_in,
+            None => Scenario::from_file(&base_dir.join(&f.scenario)).map_err(scenario_err)?,
         };
         let mission = Mission::new(&scenario).map_err(|e| match e {
             MissionError::Scenario(source) => scenario_err(source),

@@ -69,7 +69,7 @@ def test_pyarrow_reads_one_row_per_run_in_order(tmp_path):
 
 
 def test_resume_after_sigkill_yields_every_row_exactly_once(tmp_path):
-    path = campaign_file(tmp_path, 600)
+    path = campaign_file(tmp_path, 3000)
     reference = tmp_path / "reference"
     done = subprocess.run([CFSR, "campaign", path, "--out", reference, "--quiet"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
@@ -88,7 +88,7 @@ def test_resume_after_sigkill_yields_every_row_exactly_once(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "already written" in done.stderr
     resumed = pq.read_table(out / "runs.parquet")
-    assert resumed.column("run").to_pylist() == list(range(600))
+    assert resumed.column("run").to_pylist() == list(range(3000))
     assert deterministic(resumed) == deterministic(pq.read_table(reference / "runs.parquet"))
     assert not parts.exists()
 
