@@ -130,6 +130,22 @@ in the phases above.
 
 {chr(10).join(hot)}
 
+## Where the remaining time goes
+
+- **Repeated passes per RK4 stage.** At each of the five evaluations of a step the controller
+  runs the forward kinematics, the orbital forces on every body, the whole-body IK and the
+  hybrid dynamics (an RNEA and a CRBA sharing one pass over the joint placements); the
+  simulator then repeats the forward kinematics and the forces for its ABA at the same state.
+  The rows "forward kinematics", "orbital environment forces" and "joint placements" above are
+  the cost of that repetition; handing the controller's kinematics and forces to the
+  simulator's stage would remove about half of them.
+- **The MCAP log.** Formatting the logged numbers as JSON text and copying the messages into
+  the chunks is the "MCAP log" row: a binary message encoding would remove most of it.
+- **The generic algorithms.** The RNEA, ABA and CRBA work on general 6-D motion subspaces in
+  base coordinates; the subspaces and joint twists are specialised by joint kind, but not yet
+  by axis (a joint about z touching two columns only), which is where Pinocchio's
+  compile-time joint types gain (benchmarks.md).
+
 ## Allocations
 
 A mission step allocates nothing on the heap once the run has started: the workspaces
