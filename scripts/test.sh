@@ -53,6 +53,7 @@ target/release/cfsr run --quiet --mcap target/cfsr_run.mcap --summary target/cfs
 CFSR_MCAP="$PWD/target/cfsr_run.mcap" CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/mission/check_mcap.py
 target/release/cfsr compare-modes --plot target/compare_modes.svg
 target/release/cfsr run --scenario capture-detumble --quiet --mcap target/capture_detumble.mcap
+CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/mission/check_capture_mcap.py
 
 step "CLI reliability: closed pipes and full disks, SIGINT/SIGTERM/SIGKILL during runs, output path rules, run limits, streaming eval (docs/reliability.md)"
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/cli

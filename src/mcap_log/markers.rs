@@ -47,6 +47,9 @@ const BASE_TORQUE_COLOR: Color = Color { r: 0.1, g: 0.8, b: 0.9, a: 1.0 };
 /// Colours of the arm reaction force and torque arrows (magenta, purple).
 const ARM_FORCE_COLOR: Color = Color { r: 0.9, g: 0.2, b: 0.7, a: 1.0 };
 const ARM_TORQUE_COLOR: Color = Color { r: 0.55, g: 0.3, b: 0.85, a: 1.0 };
+/// Colours of the grasp force and moment arrows on the target (red, orange).
+pub const GRASP_FORCE_COLOR: Color = Color { r: 0.95, g: 0.15, b: 0.15, a: 1.0 };
+pub const GRASP_TORQUE_COLOR: Color = Color { r: 1.0, g: 0.6, b: 0.1, a: 1.0 };
 /// Arrows shorter than this are not drawn (m).
 const MIN_ARROW_M: f64 = 1e-3;
 /// Arrow shaft and head diameters, longest head (m).
@@ -171,7 +174,7 @@ pub fn x_onto(d: &NVector3<f64>) -> Quaternion {
 
 /// An arrow from the frame origin along `v`, `v / per_m` metres long; `None` when shorter
 /// than [`MIN_ARROW_M`].
-fn arrow(v: [f64; 3], per_m: f64, color: Color) -> Option<ArrowPrimitive> {
+pub fn arrow(v: [f64; 3], per_m: f64, color: Color) -> Option<ArrowPrimitive> {
     let v = NVector3::from(v);
     let length = round_um(v.norm() / per_m);
     if length < MIN_ARROW_M {

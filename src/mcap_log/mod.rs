@@ -10,7 +10,7 @@
 //! | [`SCENE_TOPIC`] `/scene` | `foxglove.SceneUpdate` | once, at t = 0: one frame-locked entity per body in the body's frame — the URDF's visuals (meshes as embedded `ModelPrimitive`s, [`visuals`]) or the inertia shapes ([`scene`]) — and the target box in `target` |
 //! | [`MARKERS_TOPIC`] `/markers` | `foxglove.SceneUpdate` | [`McapLog::log_markers`]: grasp point sphere, end-effector trail since the last keyframe (in `lvlh`, [`markers`]) |
 //! | [`TRAIL_TOPIC`] `/trail` | `foxglove.SceneUpdate` | every [`markers::KEYFRAME_EVERY`] steps: the end-effector trail from the start |
-//! | [`ARROWS_TOPIC`] `/arrows` | `foxglove.SceneUpdate` | [`McapLog::log_markers`]: commanded base force and torque, the arm's reaction on the base (in the base frame, at its origin) |
+//! | [`ARROWS_TOPIC`] `/arrows` | `foxglove.SceneUpdate` | [`McapLog::log_markers`]: commanded base force and torque, the arm's reaction on the base (in the base frame, at its origin); [`McapLog::log_free_target`]: the grasp wrench on a free target ([`target`]) |
 //! | any other, e.g. `/state` | `cfsr.<topic>`, inferred from the first value | [`McapLog::log_json`] |
 //!
 //! The metadata record `cfsr` and the attachments (scenario TOML, URDF, meshes) are described
@@ -40,6 +40,7 @@ pub mod markers;
 pub mod provenance;
 pub mod scene;
 pub mod schemas;
+pub mod target;
 pub mod visuals;
 
 use std::{
@@ -56,6 +57,7 @@ use serde::Serialize;
 use crate::core::{kinematics::forward_kinematics, spatial::Se3, Data, Model};
 use foxglove::{FrameTransform, FrameTransforms, SceneUpdate, Time};
 pub use markers::{ArrowScale, BaseWrench, Markers};
+pub use target::GraspArrows;
 
 /// Root frame: the simulation's reference frame (LVLH with an orbit).
 pub const LVLH_FRAME: &str = "lvlh";

@@ -7,13 +7,25 @@ use std::time::{Duration, Instant};
 use serde_json::json;
 
 use super::{Mission, MissionError, RunObserver, Scenario, Series, StepSample, Summary, MODE_NAMES};
-use crate::mcap_log::{ArrowScale, BaseWrench, LogSetup, Markers, McapLog, McapLogError, TargetPose};
+use crate::mcap_log::{
+    target::target_box_m, ArrowScale, BaseWrench, GraspArrows, LogSetup, Markers, McapLog, McapLogError, TargetPose,
+};
 
 /// Logs one sample: frames, markers (grasp point, end-effector trail, wrench arrows) and
 /// numeric topics.
 fn log_sample(log: &mut McapLog, s: &StepSample) -> Result<(), McapLogError> {
     let qt = s.target_attitude.coords;
-    log.log_frames(s.t, s.q, &TargetPose { r_TL_L: [0.0; 3], q_TL_xyzw: [qt.x, qt.y, qt.z, qt.w] })?;
+    let r_tl_l = s.target.map_or([0.0; 3], |b| b.position_t().into());
+    log.log_frames(s.t, s.q, &TargetPose { r_TL_L: r_tl_l, q_TL_xyzw: [qt.x, qt.y, qt.z, qt.w] })?;
+    if let Some(b) = &s.target {
+        let r_gc_c = s.target_attitude.inverse_transform_vector(&(s.grasp_point_t - b.position_t()));
+        let arrows = s.grasp_wrench.map(|w| GraspArrows {
+            point_L_m: w.point_t.into(),
+            force_L_n: w.force_t.into(),
+            torque_L_nm: w.torque_t.into(),
+        });
+        log.log_free_target(s.t, r_gc_c.into(), arrows.as_ref())?;
+    }
     let nv = s.v.len();
     let c = s.control;
     let wrench = |w: &[f64]| BaseWrench { force_B_n: [w[0], w[1], w[2]], torque_B_nm: [w[3], w[4], w[5]] };
@@ -87,6 +99,14 @@ fn arrow_scale(limits: &super::LimitsSpec) -> ArrowScale {
     }
 }
 
+/// Edges of the drawn target box (m): a free target's inertia box, else `target.size`.
+fn target_size_m(target: &super::TargetSpec) -> [f64; 3] {
+    let ([ixx, iyy, izz], [ixy, ixz, iyz]) = (target.inertia, target.inertia_products);
+    let inertia = nalgebra::Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let free = target.dynamics == "free";
+    free.then(|| target_box_m(target.mass, &inertia)).flatten().unwrap_or(target.size)
+}
+
 /// Runs `scenario` (optionally forcing one mode), logging to `mcap` and reporting to
 /// `observer` (progress, cancellation, samples). The log is finished (summary, index, footer)
 /// and renamed into place also when the run stops on an error or the observer stops it; it is
@@ -102,7 +122,7 @@ pub fn run_logged(
     let setup = LogSetup {
         epoch_unix_ns: crate::mcap_log::epoch::parse_epoch_unix_ns(&scenario.orbit.epoch)
             .map_err(McapLogError::from)?,
-        target_size_m: scenario.target.size,
+        target_size_m: target_size_m(&scenario.target),
         arrow_scale: arrow_scale(&scenario.limits),
         scenario_toml: &toml,
         scenario_name: &scenario.name,
