@@ -40,7 +40,7 @@ impl Name {
     /// The name as a string slice.
     pub fn as_str(&self) -> &str {
         // Built only from a whole `&str`, so always valid UTF-8.
-        core::str::from_utf8(&self.bytes[..self.len as usize]).unwrap_or("")
+        core::str::from_utf8(self.bytes.get(..usize::from(self.len)).unwrap_or_default()).unwrap_or("")
     }
 }
 

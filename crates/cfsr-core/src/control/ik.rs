@@ -79,7 +79,8 @@ pub fn resolved_rates(
         let first = if columns == IkColumns::BaseAndJoints { 0 } else { 6 };
         for (r, row) in jac.iter_mut().enumerate() {
             for (k, x) in row.iter_mut().enumerate().take(nv).skip(first) {
-                *x = j[(r, k)];
+                // The Jacobian has nv columns: `get` states the bound to the optimiser.
+                *x = j.get((r, k)).copied().unwrap_or(0.0);
             }
         }
     }

@@ -34,7 +34,9 @@ pub fn hybrid_dynamics(
     }
     let zero = [0.0; MAX_NV];
     let mut b = [0.0; MAX_NV];
-    b[..nv].copy_from_slice(rnea(model, data, q, v, &zero[..nv], root, fext)?);
+    for (bk, &x) in b.iter_mut().zip(rnea(model, data, q, v, &zero[..nv], root, fext)?) {
+        *bk = x;
+    }
     // The RNEA validated q and left its joint placements: the CRBA reuses them.
     compose_base_relative(model, data);
     crba_from_base_relative(model, data);

@@ -51,7 +51,10 @@ where
         configuration_rate(model, qs_used, vs_used, &mut qd[s][..nq])?;
         normalize_configuration(model, qs_used)?;
         let accel = stage_acceleration(model, data, environment, t + c * h, qs_used, vs_used, &mut control)?;
-        vd[s][..nv].copy_from_slice(accel);
+        // `accel` holds nv entries: zipped, the copy has no length check to fail.
+        for (d, &x) in vd[s].iter_mut().zip(accel) {
+            *d = x;
+        }
     }
     for i in 0..nq {
         q_next[i] = q[i] + h / 6.0 * (qd[0][i] + 2.0 * qd[1][i] + 2.0 * qd[2][i] + qd[3][i]);

@@ -41,11 +41,16 @@ pub fn normalize_configuration(model: &Model, q: &mut [f64]) -> Result<()> {
     if q.len() != model.nq() {
         return Err(Error::WrongLength { what: "q", expected: model.nq(), got: q.len() });
     }
-    normalize(&mut q[3..7]);
+    // The length check above makes every `get_mut` succeed.
+    if let Some(attitude) = q.get_mut(3..7) {
+        normalize(attitude);
+    }
     for (k, j) in model.joints().iter().enumerate() {
         if j.kind == JointKind::Continuous {
             let i = model.q_index(k);
-            normalize(&mut q[i..i + 2]);
+            if let Some(cs) = q.get_mut(i..i + 2) {
+                normalize(cs);
+            }
         }
     }
     Ok(())

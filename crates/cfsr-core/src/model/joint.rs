@@ -128,7 +128,11 @@ fn rotate_about_axis(r: &Matrix3<f64>, axis: &Vector3<f64>, c: f64, s: f64) -> M
     let mix = |i: usize, j: usize| {
         // Columns i, j rotate within their plane; the axis column stays.
         let mut out = *r;
-        let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+        // Called with column indices below 3: the `min` states it to the optimiser; columns
+        // copied entry by entry (nalgebra's `into_owned` goes through a fallible iterator).
+        let (i, j) = (i.min(2), j.min(2));
+        let column = |k: usize| Vector3::new(r[(0, k)], r[(1, k)], r[(2, k)]);
+        let (ci, cj) = (column(i), column(j));
         out.set_column(i, &(ci * c + cj * s));
         out.set_column(j, &(cj * c - ci * s));
         out
