@@ -72,7 +72,7 @@ pub struct TableWriter<W: Write + Send> {
 impl<W: Write + Send> TableWriter<W> {
     /// A writer of `columns` in `format` to `out`; column names must be unique and non-empty.
     pub fn new(out: W, format: Format, columns: &[Column]) -> Result<Self, TableError> {
-        schema::check_columns(columns)?;
+        check_columns(columns)?;
         let sink = match format {
             Format::Parquet => Sink::Parquet(parquet_file::ParquetSink::new(out, columns, DEFAULT_ROW_GROUP_ROWS)?),
             Format::Csv => Sink::Csv(csv::CsvSink::new(out, columns)?),
@@ -95,7 +95,7 @@ impl<W: Write + Send> TableWriter<W> {
 
     /// Appends one row: one value per column, of the column's type.
     pub fn push_row(&mut self, row: &[Value]) -> Result<(), TableError> {
-        schema::check_row(&self.columns, row)?;
+        check_row(&self.columns, row)?;
         match &mut self.sink {
             Sink::Parquet(p) => p.push_row(row),
             Sink::Csv(c) => c.push_row(row),
@@ -175,5 +175,26 @@ impl Drop for TableFile {
         if self.writer.take().is_some() {
             let _ = std::fs::remove_file(&self.partial);
         }
+    }
+}
+
+/// Checks that the column names are non-empty and unique.
+fn check_columns(columns: &[Column]) -> Result<(), TableError> {
+    for (k, c) in columns.iter().enumerate() {
+        if c.name.is_empty() || columns[..k].iter().any(|o| o.name == c.name) {
+            return Err(TableError::BadColumnName { name: c.name.clone() });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that `row` has one value of the right type per column.
+fn check_row(columns: &[Column], row: &[Value]) -> Result<(), TableError> {
+    if row.len() != columns.len() {
+        return Err(TableError::RowLength { expected: columns.len(), found: row.len() });
+    }
+    match columns.iter().zip(row).find(|(c, v)| c.ty != v.ty()) {
+        Some((c, v)) => Err(TableError::ValueType { column: c.name.clone(), expected: c.ty, found: v.ty() }),
+        None => Ok(()),
     }
 }

@@ -1,7 +1,5 @@
 //! Columns, their types and the values of a row.
 
-use super::TableError;
-
 /// The type of a column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColumnType {
@@ -82,26 +80,5 @@ impl Value {
             Value::Bool(b) => Some(f64::from(u8::from(*b))),
             Value::Str(_) => None,
         }
-    }
-}
-
-/// Checks that the column names are non-empty and unique.
-pub(super) fn check_columns(columns: &[Column]) -> Result<(), TableError> {
-    for (k, c) in columns.iter().enumerate() {
-        if c.name.is_empty() || columns[..k].iter().any(|o| o.name == c.name) {
-            return Err(TableError::BadColumnName { name: c.name.clone() });
-        }
-    }
-    Ok(())
-}
-
-/// Checks that `row` has one value of the right type per column.
-pub(super) fn check_row(columns: &[Column], row: &[Value]) -> Result<(), TableError> {
-    if row.len() != columns.len() {
-        return Err(TableError::RowLength { expected: columns.len(), found: row.len() });
-    }
-    match columns.iter().zip(row).find(|(c, v)| c.ty != v.ty()) {
-        Some((c, v)) => Err(TableError::ValueType { column: c.name.clone(), expected: c.ty, found: v.ty() }),
-        None => Ok(()),
     }
 }
