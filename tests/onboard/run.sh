@@ -34,7 +34,15 @@ CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="--cfg cfsr_find_panics" \
 "$PYTHON" "$ROOT/tests/onboard/check_panics.py" "$OUT/panic_paths.txt" "$ROOT/tests/onboard/panic_paths_allowed.txt"
 if [ ! -s "$OUT/panic_paths.txt" ]; then
     echo "-- build: the firmware (release, LTO, panic=abort) links only because no panic is reachable"
-    cargo build --quiet --release --target thumbv7em-none-eabihf
+    if ! cargo build --quiet --release --target thumbv7em-none-eabihf; then
+        # Its optimised code can differ from the panic-finding build's: link it with the symbol
+        # defined, only to list its own panic paths, and fail.
+        CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="-C link-arg=--defsym=cfsr_firmware_panic_path_is_linked=0" \
+            cargo build --quiet --release --target thumbv7em-none-eabihf
+        echo "panic paths of the release firmware:" >&2
+        "$PYTHON" "$ROOT/tests/onboard/panic_paths.py" "$ELF" "$ROOT" >&2
+        exit 1
+    fi
 fi
 
 echo "-- run: host, then QEMU mps2-an386 with -icount shift=0 (one instruction per virtual ns)"
