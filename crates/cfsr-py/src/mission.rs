@@ -26,6 +26,12 @@ struct SignalCheck<'py> {
     checked: Instant,
     /// Every sample, for ``dataframe=True`` (the columns of ``cfsr run --series``).
     record: Option<RunRecord>,
+    /// The time of every sample (s).
+    t: Vec<f64>,
+    /// The servicer's `q` of every sample, row after row (public layout).
+    q: Vec<f64>,
+    /// The servicer's `v` of every sample, row after row (public layout).
+    v: Vec<f64>,
 }
 
 impl RunObserver for SignalCheck<'_> {
@@ -41,8 +47,11 @@ impl RunObserver for SignalCheck<'_> {
         })
     }
 
-    /// Keeps the sample when a table was asked for.
+    /// Keeps the servicer state of the sample, and the sample when a table was asked for.
     fn sample(&mut self, sample: &StepSample) -> Result<(), MissionError> {
+        self.t.push(sample.t);
+        self.q.extend_from_slice(sample.q);
+        self.v.extend_from_slice(sample.v);
         if let Some(record) = self.record.as_mut() {
             record.push(sample);
         }
@@ -79,13 +88,17 @@ fn check_size(scenario: &Scenario, logged: bool) -> PyResult<()> {
 /// Returns the summary keys of ``cfsr run --summary`` (``mode``, ``duration_s``,
 /// ``final_ee_error_m``, ``base_delta_v_mps``, ``propellant_kg``, ``max_base_force_n``,
 /// ``max_joint_torque_nm``, ...) plus ``series``: a dict of numpy arrays ``t`` (s),
-/// ``ee_error_m``, ``base_displacement_m``, ``base_force_n`` per step; with a free target
+/// ``ee_error_m``, ``base_displacement_m``, ``base_force_n`` per step; ``t_logged`` (s), ``q``
+/// (logged, nq) and ``v`` (logged, nv): the servicer's state at every logged step (the first,
+/// every ``simulation.log_every`` steps and the last; public layout, relative to
+/// LVLH; after rigidification the layout is unchanged, the target being fixed to the end
+/// effector and moving with it); with a free target
 /// (``"capture-detumble"``, docs/capture.md) also ``target_position``, ``target_quaternion``
 /// (xyzw), ``target_velocity``, ``target_angular_velocity``, ``grasp_force`` and
 /// ``grasp_torque`` (one row per step, LVLH axes) and the capture metrics.
 ///
 /// With ``dataframe=True`` ``series`` is instead a ``pandas.DataFrame`` with one row per
-/// step and the columns of ``cfsr run --series`` (``t_s``, ``mode``, ``saturated``,
+/// logged step and the columns of ``cfsr run --series`` (``t_s``, ``mode``, ``saturated``,
 /// ``base_r_T_x_m``, ..., docs/cli.md#run-outputs), in the same order.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, *, path=None, mode=None, mcap=None, controller=None, allow_large=false, dataframe=false))]
@@ -122,7 +135,8 @@ pub fn run_scenario<'py>(
     } else {
         None
     };
-    let mut signals = SignalCheck { py, raised: None, checked: Instant::now(), record };
+    let mut signals =
+        SignalCheck { py, raised: None, checked: Instant::now(), record, t: Vec::new(), q: Vec::new(), v: Vec::new() };
     let result = match (controller, mcap) {
         (None, Some(file)) => cfsr::mission::run_logged(&scenario, &file, mode, &mut signals),
         (None, None) => Mission::new(&scenario).and_then(|m| m.run_observed(mode, None, &mut signals)),
@@ -165,6 +179,16 @@ pub fn run_scenario<'py>(
     s.set_item("ee_error_m", array1(py, &series.ee_error_m))?;
     s.set_item("base_displacement_m", array1(py, &series.base_displacement_m))?;
     s.set_item("base_force_n", array1(py, &series.base_force_n))?;
+    let steps = signals.t.len();
+    s.set_item("t_logged", array1(py, &signals.t))?;
+    if steps > 0 {
+        let (nq, nv) = (signals.q.len() / steps, signals.v.len() / steps);
+        if nq * steps != signals.q.len() || nv * steps != signals.v.len() {
+            return Err(PyValueError::new_err("the run's samples do not match its series"));
+        }
+        s.set_item("q", array2_from_vec(py, steps, nq, std::mem::take(&mut signals.q)))?;
+        s.set_item("v", array2_from_vec(py, steps, nv, std::mem::take(&mut signals.v)))?;
+    }
     // The free target (docs/capture.md): one row per step, LVLH axes.
     let rows = |x: &[[f64; 3]]| array2_from_vec(py, x.len(), 3, x.iter().flatten().copied().collect());
     if !series.target_position_m.is_empty() {
