@@ -353,10 +353,18 @@ def run_scenario(
     allow_large: bool = False,
     dataframe: bool = False,
 ) -> Dict[str, Any]:
-    """Run a scenario (TOML text, "capture", a file via path, or the default approach and
-    capture); returns the summary metrics and a "series" dict of per-step arrays (with
-    dataframe=True a pandas.DataFrame with the columns of ``cfsr run --series``). Runs above
-    10^7 steps (or, with mcap, an estimated 2 GB log) raise ValueError unless allow_large."""
+    """Run a scenario (TOML text, "capture", "capture-detumble", a file via path, or the
+    default approach and capture); returns the summary metrics and a "series" dict of per-step
+    arrays (with dataframe=True a pandas.DataFrame with the columns of ``cfsr run --series``).
+    The dict holds ``t`` (s), ``ee_error_m``, ``base_displacement_m``, ``base_force_n`` per
+    step, and ``t_logged`` (s), ``q`` (logged, nq), ``v`` (logged, nv): the servicer's state at
+    every logged step (the first, every ``simulation.log_every`` steps and the last) in the
+    public layout (relative to LVLH), before and after capture alike: once rigid the target is fixed
+    to the end effector and moves with it, so the layout is unchanged. With a free target also
+    ``target_position`` (m), ``target_quaternion`` (xyzw, target -> LVLH),
+    ``target_velocity`` (m/s), ``target_angular_velocity`` (rad/s), ``grasp_force`` (N) and
+    ``grasp_torque`` (N m), one row per step in LVLH axes. Runs above 10^7 steps (or, with
+    mcap, an estimated 2 GB log) raise ValueError unless allow_large."""
 
 def default_scenario() -> str:
     """The built-in default scenario as TOML."""
