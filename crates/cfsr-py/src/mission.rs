@@ -181,8 +181,7 @@ pub fn run_scenario<'py>(
     s.set_item("base_force_n", array1(py, &series.base_force_n))?;
     let steps = signals.t.len();
     s.set_item("t_logged", array1(py, &signals.t))?;
-    if steps > 0 {
-        let (nq, nv) = (signals.q.len() / steps, signals.v.len() / steps);
+    if let (Some(nq), Some(nv)) = (signals.q.len().checked_div(steps), signals.v.len().checked_div(steps)) {
         if nq * steps != signals.q.len() || nv * steps != signals.v.len() {
             return Err(PyValueError::new_err("the run's samples do not match its series"));
         }
