@@ -166,8 +166,13 @@ pub fn run_local(
         }
         sources.extend(existing.iter().map(|(_, p)| p.clone()));
     } else {
+        // A fresh campaign replaces what the directory held: no row of an earlier campaign
+        // (or of an earlier version of this file) is merged into its table.
         for (_, p) in existing.drain(..) {
             std::fs::remove_file(&p).map_err(io(&p))?;
+        }
+        if runs_path.exists() {
+            std::fs::remove_file(&runs_path).map_err(io(&runs_path))?;
         }
     }
     for s in &sources {

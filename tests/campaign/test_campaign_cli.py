@@ -68,6 +68,18 @@ def test_pyarrow_reads_one_row_per_run_in_order(tmp_path):
     assert "<svg" in html and "--materialize" in html and "<script" not in html
 
 
+def test_a_fresh_campaign_replaces_the_rows_of_an_earlier_one_in_its_directory(tmp_path):
+    out = tmp_path / "out"
+    longer = campaign_file(tmp_path, 6)
+    assert subprocess.run([CFSR, "campaign", longer, "--out", out, "--quiet"], capture_output=True).returncode == 0
+    shorter = campaign_file(tmp_path, 3)
+    done = subprocess.run([CFSR, "campaign", shorter, "--out", out, "--quiet"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    df = pq.read_table(out / "runs.parquet").to_pandas()
+    assert list(df["run"]) == [0, 1, 2]
+    assert json.loads((out / "summary.json").read_text())["runs"] == 3
+
+
 def test_resume_after_sigkill_yields_every_row_exactly_once(tmp_path):
     path = campaign_file(tmp_path, 3000)
     reference = tmp_path / "reference"
