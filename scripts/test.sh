@@ -69,7 +69,7 @@ tests/packaging/check_wheel.sh
 .venv/bin/python -m pytest -q tests/python
 
 step "campaigns from Python: cfsr campaign, cfsr.campaign.run on threads and on a two-process Dask LocalCluster give the same rows; a SIGKILLed worker loses no run (docs/campaigns.md#python-and-dask)"
-CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/campaign_py
+CFSR_BIN="$PWD/target/release/cfsr" CFSR_EXAMPLE_OUT="$PWD/target/campaign-example" .venv/bin/python -m pytest -q tests/campaign_py
 
 step "examples: Rust (release), Python scripts, every scenario file with cfsr run, the notebook executed headless"
 CFSR_BIN="$PWD/target/release/cfsr" PYTHON=.venv/bin/python tests/examples/run_examples.sh

@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -16,7 +17,7 @@ import pytest
 
 import cfsr
 import cfsr.campaign
-from conftest import campaign_text, cli, write_campaign
+from conftest import ROOT, campaign_text, cli, write_campaign
 
 RUNS = 24
 
@@ -172,3 +173,20 @@ def test_chunk_outside_the_runs_is_refused(tmp_path):
         cfsr.campaign.run_chunk(plan.text, plan.base_dir, 3, 5)
     with pytest.raises(ValueError, match="chunk"):
         cfsr.campaign.run(plan, chunk=0)
+
+
+def test_example_campaign_on_dask_equals_the_cli_rows(client, tmp_path):
+    """The 1000-run example (examples/campaigns/capture_dispersions.toml) through the Dask
+    cluster gives the rows of `cfsr campaign` bit for bit (all but wall_s). The CLI's rows come
+    from CFSR_EXAMPLE_OUT (the test command's example run) or are computed here."""
+    example = ROOT / "examples" / "campaigns" / "capture_dispersions.toml"
+    out = os.environ.get("CFSR_EXAMPLE_OUT")
+    if out is None:
+        out = tmp_path / "cli"
+        done = cli(["campaign", str(example), "--out", str(out), "--quiet"], timeout=900)
+        assert done.returncode == 0, done.stderr
+    rows = pq.read_table(Path(out) / "runs.parquet").to_pandas()
+    assert len(rows) == 1000
+    on_dask = cfsr.campaign.run(example, client=client, out=tmp_path / "dask")
+    assert_same_rows(rows, on_dask)
+    assert_same_rows(rows, pq.read_table(tmp_path / "dask" / "runs.parquet").to_pandas())
