@@ -3,7 +3,7 @@
 // controller, modes and physics as `cfsr run`), drawn by render.js, plotted by plot.js. No
 // physics here: every number comes from the wasm module; this file only wires the UI.
 
-import init, { Mission, Robot } from './pkg/cfsr_wasm.js';
+import init, { Mission, Robot, mesh_triangles, urdf_mesh_visuals } from './pkg/cfsr_wasm.js';
 import { Plot } from './plot.js';
 import { Renderer } from './render.js';
 
@@ -42,6 +42,8 @@ const app = {
   frames: 0,
   slowerThanRealTime: false,
   renderer: null,
+  /** URDF mesh visuals of the current robot: triangles per drawn mesh, URIs not fetched. */
+  meshes: { triangles: [], missing: [] },
 };
 
 // ---- messages ------------------------------------------------------------------------------
@@ -75,6 +77,8 @@ function startMission() {
 function setRobot(robot, isDefault) {
   app.robot?.free();
   Object.assign(app, { robot, defaultRobot: isDefault, boxes: robot.inertia_boxes(), jointKinds: robot.joint_kinds });
+  app.meshes = { triangles: [], missing: [] };
+  app.renderer?.setMeshVisuals([]);
   $('robot-name').textContent = `${robot.name}: ${robot.n_joints} joints, nq = ${robot.nq}, nv = ${robot.nv}, ${robot.total_mass.toFixed(1)} kg`;
   buildJointSliders();
   startMission();
@@ -102,21 +106,100 @@ function flyEditedScenario() {
   setRunning(true);
 }
 
+// ---- URDF mesh visuals ---------------------------------------------------------------------
+
+/**
+ * The URLs a mesh URI may be at, in order, for a URDF at `urdfUrl`, resolved as
+ * `cfsr::urdf::package_path` resolves paths (docs/rendering.md#meshes) with the URDF's
+ * directory and its ancestors as the only roots: `package://pkg/rest` under each root as
+ * `root/rest` when the root is named `pkg`, then `root/pkg/rest`, `root/share/pkg/rest`,
+ * `root/robots/pkg/rest`, `root/share/example-robot-data/robots/pkg/rest`; a relative path
+ * (or relative `file://` path) relative to the URDF; an absolute `file://` path nowhere.
+ */
+function meshUrls(uri, urdfUrl) {
+  if (uri.startsWith('package://')) {
+    const rest = uri.slice('package://'.length);
+    const slash = rest.indexOf('/');
+    const [pkg, rel] = slash < 0 ? [rest, ''] : [rest.slice(0, slash), rest.slice(slash + 1)];
+    if (!pkg) return [];
+    const out = [];
+    for (let root = new URL('.', urdfUrl); ; root = new URL('..', root)) {
+      const name = decodeURIComponent(root.pathname.split('/').filter(Boolean).pop() ?? '');
+      const at = (prefix) => new URL(prefix + rel, root).href;
+      if (name === pkg) out.push(at(''));
+      out.push(at(`${pkg}/`), at(`share/${pkg}/`), at(`robots/${pkg}/`), at(`share/example-robot-data/robots/${pkg}/`));
+      if (root.pathname === '/') return out;
+    }
+  }
+  const path = uri.startsWith('file://') ? uri.slice('file://'.length) : uri;
+  return path.startsWith('/') ? [] : [new URL(path, urdfUrl).href];
+}
+
+/** The bytes at the first of `urls` that the server has, or null. */
+async function fetchFirst(urls) {
+  for (const url of urls) {
+    const response = await fetch(url);
+    if (response.ok) return new Uint8Array(await response.arrayBuffer());
+  }
+  return null;
+}
+
+/**
+ * Fetches the `<visual>` meshes of the URDF `text` (at `urdfUrl`) and hands their triangles to
+ * the renderer; a body whose meshes are all missing keeps its inertia box.
+ */
+async function loadMeshVisuals(text, urdfUrl, robot) {
+  const visuals = urdf_mesh_visuals(text);
+  const drawn = [];
+  const missing = [];
+  for (const v of visuals) {
+    const bytes = await fetchFirst(meshUrls(v.filename, urdfUrl));
+    if (bytes === null) {
+      missing.push(v.filename);
+      continue;
+    }
+    const positions = mesh_triangles(bytes, v.filename, Float64Array.from(v.scale));
+    drawn.push({ body: v.body, placement: v.placement, positions });
+  }
+  if (app.robot !== robot) return;
+  app.renderer?.setMeshVisuals(drawn);
+  app.meshes = { triangles: drawn.map((d) => d.positions.length / 9), missing };
+  if (missing.length) showMessage(`${missing.length} of ${visuals.length} mesh files not found (drawn as boxes): ${missing.join(', ')}`, 'info');
+}
+
+/** Loads the URDF at `url` (the page's `?urdf=` parameter) with its mesh visuals. */
+async function loadUrdfUrl(url) {
+  const response = await fetch(url);
+  if (!response.ok) {
+    showMessage(`Could not fetch ${url}: HTTP ${response.status}`);
+    return;
+  }
+  const text = await response.text();
+  if (!loadUrdf(text, url)) return;
+  try {
+    await loadMeshVisuals(text, url, app.robot);
+  } catch (e) {
+    showMessage(`Could not draw the meshes of ${url}: ${e.message}`);
+  }
+}
+
+/** Loads a URDF robot from its text; its meshes are drawn only for a URDF fetched by URL. */
 function loadUrdf(text, fileName) {
   let robot;
   try {
     robot = Robot.from_urdf_string(text);
   } catch (e) {
     showMessage(`Could not load ${fileName}: ${e.message}\nThe previous robot keeps running.`);
-    return;
+    return false;
   }
   try {
     setRobot(robot, false);
   } catch (e) {
     showMessage(`Could not fly ${fileName}: ${e.message}\nLoad the default servicer to go on.`);
-    return;
+    return false;
   }
   showMessage(`Loaded ${fileName}: robot "${robot.name}" on a free-flying base, flying the default approach with its arm held.`, 'info');
+  return true;
 }
 
 // ---- joint sliders -------------------------------------------------------------------------
@@ -414,6 +497,8 @@ window.cfsrPage = {
       steps: app.steps,
       frames: app.frames,
       renderer: app.renderer !== null,
+      meshTriangles: app.meshes.triangles,
+      missingMeshes: app.meshes.missing,
       message: $('message').hidden ? null : { kind: $('message').className, text: $('message').textContent },
     };
   },
@@ -440,6 +525,8 @@ async function main() {
   $('scenario-text').value = Mission.default_scenario();
   setRobot(Robot.default(), true);
   requestAnimationFrame(frame);
+  const urdf = new URLSearchParams(location.search).get('urdf');
+  if (urdf) await loadUrdfUrl(new URL(urdf, location.href).href);
 }
 
 main();

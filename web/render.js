@@ -1,5 +1,5 @@
-// A small WebGL2 renderer for the page: Lambert-shaded boxes, spheres and capsules, flat
-// lines, an orbit camera. Works on SwiftShader (headless Chromium with --disable-gpu).
+// A small WebGL2 renderer for the page: Lambert-shaded boxes, spheres, capsules and URDF
+// mesh triangles, flat lines, an orbit camera. Works on SwiftShader (headless Chromium with --disable-gpu).
 //
 // Geometry arrives in the reference frame (the target's Hill LVLH frame: x radial out,
 // y along-track, z orbit normal), metres. The camera keeps +x (radial, away from the Earth)
@@ -31,6 +31,8 @@ void main() {
 
 /** Background colour (RGB 0..1); the browser test counts pixels that differ from it. */
 export const BACKGROUND = [0.035, 0.045, 0.085];
+/** Colour of URDF mesh visuals (RGB 0..1, magenta: no other part of the scene has it). */
+export const MESH_COLOR = [0.85, 0.4, 0.9];
 
 // ---- 4 × 4 matrices, column-major Float32Array (WebGL's layout) ----------------------------
 
@@ -99,6 +101,17 @@ function segmentFrame(a, b, r) {
 }
 
 // ---- meshes --------------------------------------------------------------------------------
+
+/** The face normal of each triangle of `positions` (9 per triangle), repeated per corner. */
+function faceNormals(positions) {
+  const n = new Float32Array(positions.length);
+  for (let t = 0; t + 9 <= positions.length; t += 9) {
+    const p = (k) => [positions[t + 3 * k], positions[t + 3 * k + 1], positions[t + 3 * k + 2]];
+    const normal = normalize(cross(sub(p(1), p(0)), sub(p(2), p(0))));
+    for (let k = 0; k < 3; k++) n.set(normal, t + 3 * k);
+  }
+  return n;
+}
 
 function boxMesh() {
   const p = [];
@@ -183,6 +196,8 @@ export class Renderer {
       cylinder: this.#upload(cylinderMesh()),
       grid: this.#upload(gridMesh(-2.5, 12, 1)),
     };
+    /** Uploaded URDF mesh visuals: `{ body, placement (column-major mesh → body), mesh }`. */
+    this.visuals = [];
     this.camera = { yaw: -1.95, pitch: 0.3, distance: 12, target: [0, -2.5, 0] };
     this.#bindMouse();
   }
@@ -240,6 +255,22 @@ export class Renderer {
       e.preventDefault();
       this.camera.distance = Math.max(1, Math.min(200, this.camera.distance * Math.exp(e.deltaY * 0.001)));
     }, { passive: false });
+  }
+
+  /**
+   * Replaces the drawn URDF mesh visuals. `visuals`: `{ body, placement (16, row-major mesh →
+   * body), positions (Float32Array, 9 per triangle: the corners in the mesh frame, m) }`; a
+   * body with any is drawn by its meshes instead of its inertia box, and with any visual the
+   * link capsules are not drawn.
+   */
+  setMeshVisuals(visuals) {
+    const gl = this.gl;
+    for (const v of this.visuals) gl.deleteVertexArray(v.mesh.vao);
+    this.visuals = visuals.map(({ body, placement, positions }) => ({
+      body,
+      placement: fromRowMajor(placement),
+      mesh: this.#upload({ positions, normals: faceNormals(positions) }),
+    }));
   }
 
   /** Points the camera at `target` (m) from `distance` (m). */
@@ -317,7 +348,13 @@ export class Renderer {
     }
 
     const n = scene.placements.length / 16;
+    const meshBodies = new Set(this.visuals.map((v) => v.body));
+    for (const v of this.visuals) {
+      if (v.body >= n) continue;
+      this.#draw(v.mesh, multiply(fromRowMajor(scene.placements, 16 * v.body), v.placement), MESH_COLOR);
+    }
     for (let b = 0; b < n; b++) {
+      if (meshBodies.has(b)) continue;
       const body = fromRowMajor(scene.placements, 16 * b);
       const bx = scene.boxes.subarray(15 * b, 15 * b + 15);
       const half = [bx[12], bx[13], bx[14]];
@@ -328,7 +365,8 @@ export class Renderer {
       const color = b === 0 ? [0.86, 0.66, 0.22] : [0.72, 0.76, 0.84];
       this.#draw(this.meshes.box, multiply(body, local), color);
     }
-    for (let s = 0; s + 7 <= scene.segments.length; s += 7) {
+    // Link capsules are the derived drawing of a robot without meshes: meshes replace them.
+    for (let s = 0; this.visuals.length === 0 && s + 7 <= scene.segments.length; s += 7) {
       const a = Array.from(scene.segments.subarray(s, s + 3));
       const b = Array.from(scene.segments.subarray(s + 3, s + 6));
       this.#capsule(a, b, scene.segments[s + 6], [0.95, 0.45, 0.15]);

@@ -9,13 +9,16 @@ $CFSR_BROWSER_ARTIFACTS (default: a new temporary directory)."""
 import json
 import math
 import os
+import re
 import shutil
 import socket
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import time
 import tomllib
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -39,13 +42,12 @@ def free_port():
         return s.getsockname()[1]
 
 
-@pytest.fixture(scope="module")
-def server():
-    if not (WEB / "pkg" / "cfsr_wasm_bg.wasm").is_file():
-        pytest.fail("web/pkg is missing: build it with scripts/web.sh --build-only")
+@contextmanager
+def http_server(directory):
+    """``python3 -m http.server`` on `directory`, as scripts/web.sh serves web/; yields its URL."""
     port = free_port()
     proc = subprocess.Popen(
-        [sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1", "--directory", str(WEB)],
+        [sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1", "--directory", str(directory)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
@@ -59,9 +61,19 @@ def server():
                 proc.kill()
                 pytest.fail("python3 -m http.server did not start")
             time.sleep(0.1)
-    yield f"http://127.0.0.1:{port}/"
-    proc.terminate()
-    proc.wait()
+    try:
+        yield f"http://127.0.0.1:{port}/"
+    finally:
+        proc.terminate()
+        proc.wait()
+
+
+@pytest.fixture(scope="module")
+def server():
+    if not (WEB / "pkg" / "cfsr_wasm_bg.wasm").is_file():
+        pytest.fail("web/pkg is missing: build it with scripts/web.sh --build-only")
+    with http_server(WEB) as url:
+        yield url
 
 
 @pytest.fixture(scope="module")
@@ -331,3 +343,73 @@ def test_malformed_urdf_shows_an_error_and_the_page_keeps_running(page):
     s = snapshot(page)
     assert s["nq"] == 13 and s["message"]["kind"] == "info"
     run_until(page, s["t"] + 0.3)
+
+
+# ---- URDF mesh visuals ---------------------------------------------------------------------
+
+PANDA = ROOT / "tests" / "fixtures" / "urdf" / "panda.urdf"
+PANDA_LINK0 = "package://example-robot-data/robots/panda_description/meshes/visual/link0.dae"
+
+
+@pytest.fixture(scope="module")
+def mesh_site(tmp_path_factory):
+    """A site as a robot package would be served: the page under /web/, the Panda URDF under
+    /urdf/ (with a copy whose link0 mesh does not exist) and the example-robot-data install
+    of the venv (tests/requirements.txt) under /share/, so that `package://` URIs resolve
+    from the URDF's URL."""
+    share = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "share"
+    if not (share / "example-robot-data").is_dir():
+        pytest.fail(f"example-robot-data is not installed in {share} (tests/requirements.txt)")
+    site = tmp_path_factory.mktemp("mesh-site")
+    (site / "web").symlink_to(WEB)
+    (site / "share").symlink_to(share)
+    (site / "urdf").mkdir()
+    text = PANDA.read_text()
+    (site / "urdf" / "panda.urdf").write_text(text)
+    (site / "urdf" / "missing.urdf").write_text(text.replace(PANDA_LINK0, PANDA_LINK0.replace("link0", "nolink")))
+    with http_server(site) as url:
+        yield url, share / "example-robot-data" / "robots"
+
+
+def magenta(pixels):
+    """Pixels of render.js MESH_COLOR's hue (0.85, 0.4, 0.9, Lambert-shaded): nothing else
+    drawn has blue above 0.8 of red with green below 0.65 of it."""
+    return sum(p[0] > 40 and p[2] > 0.8 * p[0] and p[1] < 0.65 * p[0] for p in pixels)
+
+
+def native_triangles(files):
+    """Triangle counts of `files` from the native loader (the example native_mesh)."""
+    exe = os.environ.get("CFSR_NATIVE_MESH")
+    if not exe:
+        pytest.fail("set CFSR_NATIVE_MESH to the native_mesh example (tests/wasm/run.sh builds it)")
+    out = subprocess.run([exe, "1", "1", "1", *map(str, files)], check=True, capture_output=True, text=True)
+    return [json.loads(line)["triangles"] for line in out.stdout.splitlines()]
+
+
+def test_urdf_mesh_visuals_are_fetched_from_the_urdf_url_and_drawn(page, mesh_site):
+    site, robots = mesh_site
+    pause(page)
+    w, h, ch, data = canvas_pixels(page)
+    assert magenta([data[i : i + 3] for i in range(0, len(data), ch)]) == 0, "the default servicer has no meshes"
+
+    page.call("Page.navigate", {"url": f"{site}web/index.html?urdf=../urdf/panda.urdf"})
+    page.wait_for("window.cfsrPage && window.cfsrPage.snapshot().meshTriangles.length > 0", timeout=60,
+                  what="the Panda's meshes to load")
+    s = snapshot(page)
+    assert s["robot"] == "panda" and s["missingMeshes"] == [], s
+    uris = re.findall(r"<visual>.*?<mesh filename=\"package://example-robot-data/robots/([^\"]+)\"", PANDA.read_text(), re.S)
+    assert s["meshTriangles"] == native_triangles(robots / u for u in uris)
+    pause(page)
+    w, h, ch, data = canvas_pixels(page)
+    drawn = magenta([data[i : i + 3] for i in range(0, len(data), ch)])
+    # The 1 m arm some 10 m from the camera covers about 0.17 % of the canvas.
+    assert drawn > 0.0008 * w * h, f"only {drawn} of {w * h} canvas pixels are mesh-coloured"
+
+    # A mesh that is not on the server: its body keeps its box, the others are drawn, a note.
+    page.call("Page.navigate", {"url": f"{site}web/index.html?urdf=../urdf/missing.urdf"})
+    page.wait_for("window.cfsrPage && window.cfsrPage.snapshot().missingMeshes.length > 0", timeout=60,
+                  what="the missing mesh to be reported")
+    s = snapshot(page)
+    assert s["missingMeshes"] == [PANDA_LINK0.replace("link0", "nolink")]
+    assert len(s["meshTriangles"]) == len(uris) - 1
+    assert s["message"]["kind"] == "info" and "nolink.dae" in s["message"]["text"], s["message"]

@@ -16,12 +16,14 @@
 //! argument); matrices as flat `Float64Array`s in row-major order.
 
 mod drawing;
+mod mesh;
 mod mission;
 mod orbit;
 mod robot;
 mod sim;
 mod workspace;
 
+pub use mesh::{mesh_triangles, urdf_mesh_visuals};
 pub use mission::Mission;
 pub use orbit::{Environment, Orbit};
 pub use robot::Robot;

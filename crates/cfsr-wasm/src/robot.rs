@@ -26,7 +26,7 @@ pub struct Robot {
 }
 
 /// 4 × 4 homogeneous transform `[[R, p], [0, 1]]`, row-major, appended to `out`.
-fn push_transform(out: &mut Vec<f64>, x: &Se3) {
+pub(crate) fn push_transform(out: &mut Vec<f64>, x: &Se3) {
     for i in 0..3 {
         out.extend_from_slice(&[x.rotation[(i, 0)], x.rotation[(i, 1)], x.rotation[(i, 2)], x.translation[i]]);
     }
