@@ -11,6 +11,8 @@ import { Renderer } from './render.js';
 const MAX_STEPS_PER_FRAME = 400;
 /** Plot sample period, in steps. */
 const PLOT_EVERY = 5;
+/** Grasp force drawn 1 m long (N; drawing only). */
+const GRASP_FORCE_N_PER_M = 2;
 /**
  * The scenario a loaded URDF robot flies: the default approach with its modes, the arm holding
  * its initial (zero) joints — a grasp needs an arm sized for the default target.
@@ -29,8 +31,10 @@ const app = {
   robot: null,
   defaultRobot: true,
   mission: null,
-  /** Scenario TOML from the page's editor (undefined: the built-in scenario). */
+  /** Scenario TOML from the page's editor (undefined: the built-in scenario `builtin`). */
   scenarioToml: undefined,
+  /** The built-in scenario the default robot flies: `default` or `capture-detumble` (?scenario=NAME). */
+  builtin: 'default',
   q0: null,
   boxes: null,
   jointKinds: [],
@@ -65,7 +69,9 @@ function clearMessage() {
 /** A fresh run of the scenario (the edited one if any) for the current robot, in the selected mode. */
 function startMission() {
   const text = app.scenarioToml ?? (app.defaultRobot ? undefined : URDF_SCENARIO);
-  const mission = app.defaultRobot ? new Mission(text) : Mission.with_robot(app.robot, text);
+  let mission;
+  if (!app.defaultRobot) mission = Mission.with_robot(app.robot, text);
+  else mission = text === undefined ? Mission.builtin(app.builtin) : new Mission(text);
   mission.set_mode(app.mode);
   app.mission?.free();
   Object.assign(app, { mission, q0: mission.q0, pending: 0, steps: 0 });
@@ -326,6 +332,7 @@ function readout() {
     ['t', `${m.t.toFixed(2)} s of ${m.duration.toFixed(0)} s`],
     ['phase', phase(m, m.t)],
     ['mode', MODE_LABELS[m.mode] ?? m.mode],
+    ...(m.free_target ? [['capture', m.capture_phase]] : []),
     ['base position (LVLH)', `${q[0].toFixed(3)}, ${q[1].toFixed(3)}, ${q[2].toFixed(3)} m`],
     ['end effector → grasp', ee.length ? `${distance(ee, m.grasp_point).toExponential(2)} m` : '—'],
     ['actuators', m.saturated ? 'saturated' : 'within limits'],
@@ -396,12 +403,16 @@ function draw() {
   if (app.renderer) {
     const q = m.q;
     const attitude = m.target_attitude;
+    const wrench = m.grasp_wrench;
     app.renderer.render({
       placements: app.robot.body_placements(q),
       boxes: app.boxes,
       segments: app.robot.link_segments(q),
       targetHalfSize: m.target_size.map((s) => s / 2),
       targetRotation: attitude.length ? rotationOf(attitude) : rotationOf([0, 0, 0, 1]),
+      targetPosition: m.target_position.length ? Array.from(m.target_position) : [0, 0, 0],
+      graspWrench: wrench.length ? { point: Array.from(wrench.subarray(0, 3)),
+        force: Array.from(wrench.subarray(3, 6)).map((f) => f / GRASP_FORCE_N_PER_M) } : null,
       graspPoint: m.grasp_point.length ? m.grasp_point : null,
       axesLength: 2,
     });
@@ -437,7 +448,13 @@ function wire() {
   $('reset').addEventListener('click', reset);
   $('scenario-fly').addEventListener('click', flyEditedScenario);
   $('scenario-default').addEventListener('click', () => {
-    $('scenario-text').value = Mission.default_scenario();
+    $('scenario-text').value = Mission.builtin_scenario(app.builtin);
+    app.scenarioToml = undefined;
+    reset();
+  });
+  $('scenario-builtin').addEventListener('change', (e) => {
+    app.builtin = e.target.value;
+    $('scenario-text').value = Mission.builtin_scenario(app.builtin);
     app.scenarioToml = undefined;
     reset();
   });
@@ -492,6 +509,12 @@ window.cfsrPage = {
       running: app.running,
       finished: m?.finished ?? false,
       mode: m?.mode ?? null,
+      scenario: m?.name ?? null,
+      capturePhase: m?.capture_phase ?? null,
+      captured: m?.captured ?? false,
+      targetPosition: m ? Array.from(m.target_position) : [],
+      targetAttitude: m ? Array.from(m.target_attitude) : [],
+      graspWrench: m ? Array.from(m.grasp_wrench) : [],
       robot: app.robot?.name ?? null,
       nq: app.robot?.nq ?? 0,
       steps: app.steps,
@@ -522,7 +545,17 @@ async function main() {
   }
   wire();
   app.mode = $('mode').value;
-  $('scenario-text').value = Mission.default_scenario();
+  const builtin = new URLSearchParams(location.search).get('scenario');
+  if (builtin) {
+    try {
+      $('scenario-text').value = Mission.builtin_scenario(builtin);
+      app.builtin = builtin;
+      $('scenario-builtin').value = builtin;
+    } catch (e) {
+      showMessage(`?scenario=${builtin}: ${e.message}`);
+    }
+  }
+  if (app.builtin === 'default') $('scenario-text').value = Mission.default_scenario();
   setRobot(Robot.default(), true);
   requestAnimationFrame(frame);
   const urdf = new URLSearchParams(location.search).get('urdf');

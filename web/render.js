@@ -33,6 +33,10 @@ void main() {
 export const BACKGROUND = [0.035, 0.045, 0.085];
 /** Colour of URDF mesh visuals (RGB 0..1, magenta: no other part of the scene has it). */
 export const MESH_COLOR = [0.85, 0.4, 0.9];
+/** Colour of the target box (tan: no other drawing has its hue). */
+export const TARGET_COLOR = [0.62, 0.5, 0.42];
+/** Colour of the grasp-force arrow (yellow, apart from the red x axis). */
+export const GRASP_FORCE_COLOR = [1.0, 0.85, 0.1];
 
 // ---- 4 × 4 matrices, column-major Float32Array (WebGL's layout) ----------------------------
 
@@ -298,7 +302,9 @@ export class Renderer {
    * Draws one frame. `scene`: `placements` (n_bodies × 16 row-major, body → reference),
    * `boxes` (n_bodies × 15: centre, row-major rotation box → body, half extents),
    * `segments` (k × 7: ends and radius, m), `targetHalfSize` (3, m), `targetRotation` (9,
-   * row-major, target → LVLH), `graspPoint` (3, m, or null), `axesLength` (m).
+   * row-major, target → LVLH), `targetPosition` (3, m: the target CoM in LVLH, the origin for a
+   * prescribed target), `graspPoint` (3, m, or null), `graspWrench` (`{point, force}`: the
+   * grasp force on the target as a vector in m from its application point, or null), `axesLength` (m).
    */
   render(scene) {
     const gl = this.gl;
@@ -336,12 +342,18 @@ export class Renderer {
       this.#capsule([0, 0, 0], tip, 0.025 * L, axisColors[k]);
     }
 
-    // The target: its box at the LVLH origin in its current attitude (drawing only; it is no
-    // body of the model), and the grasp point on it.
+    // The target: its box at its CoM in its current attitude (drawing only; a prescribed target
+    // is no body of the model), and the grasp point on it.
     const h = scene.targetHalfSize;
     const R = scene.targetRotation;
     const column = (k) => [R[k] * h[k], R[3 + k] * h[k], R[6 + k] * h[k]];
-    this.#draw(this.meshes.box, frame(column(0), column(1), column(2), [0, 0, 0]), [0.5, 0.52, 0.58]);
+    const centre = scene.targetPosition ?? [0, 0, 0];
+    this.#draw(this.meshes.box, frame(column(0), column(1), column(2), centre), TARGET_COLOR);
+    const w = scene.graspWrench;
+    if (w && Math.hypot(...w.force) > 1e-6) {
+      const tip = w.point.map((p, i) => p + w.force[i]);
+      this.#capsule(w.point, tip, 0.02, GRASP_FORCE_COLOR);
+    }
     if (scene.graspPoint) {
       const g = Array.from(scene.graspPoint);
       this.#draw(this.meshes.sphere, frame([0.06, 0, 0], [0, 0.06, 0], [0, 0, 0.06], g), [0.35, 0.95, 0.8]);

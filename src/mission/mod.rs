@@ -22,7 +22,7 @@ pub use limits::{
     MAX_JOINT_RATE, MAX_LOG_BYTES, MAX_STEPS,
 };
 pub use metrics::{Metrics, Series, Summary};
-pub use output::{compare_modes, run_logged, summary_table};
+pub use output::{compare_modes, run_logged, summary_table, target_size_m};
 pub use record::{RecordedStep, Recorder, RunRecord};
 pub use runner::Mission;
 pub use scenario::*;

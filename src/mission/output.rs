@@ -100,7 +100,7 @@ fn arrow_scale(limits: &super::LimitsSpec) -> ArrowScale {
 }
 
 /// Edges of the drawn target box (m): a free target's inertia box, else `target.size`.
-fn target_size_m(target: &super::TargetSpec) -> [f64; 3] {
+pub fn target_size_m(target: &super::TargetSpec) -> [f64; 3] {
     let ([ixx, iyy, izz], [ixy, ixz, iyz]) = (target.inertia, target.inertia_products);
     let inertia = nalgebra::Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
     let free = target.dynamics == "free";

@@ -32,6 +32,8 @@ pub struct RecordedStep {
     pub r_ee_t_m: [f64; 3],
     /// Grasp point (m, LVLH).
     pub r_grasp_t_m: [f64; 3],
+    /// Target CoM position (m, LVLH; zero for a prescribed target, whose CoM is the origin).
+    pub r_target_t_m: [f64; 3],
     /// Target attitude, target → LVLH, `[x, y, z, w]`.
     pub q_target_xyzw: [f64; 4],
     /// Arm reaction on the base: force (N), moment about the base origin (N m), base axes.
@@ -56,6 +58,7 @@ impl RecordedStep {
             joint_error_max: c.joint_error,
             r_ee_t_m: s.end_effector_t.into(),
             r_grasp_t_m: s.grasp_point_t.into(),
+            r_target_t_m: s.target.as_ref().map_or([0.0; 3], |b| b.position_t().into()),
             q_target_xyzw: [a.x, a.y, a.z, a.w],
             arm_reaction_b: s.arm_reaction_b,
         }
@@ -100,6 +103,8 @@ enum Quantity {
     Grasp(usize),
     /// End-effector to grasp distance.
     EeError,
+    /// Target CoM position component.
+    TargetPosition(usize),
     /// Target attitude component.
     Target(usize),
     /// Arm reaction component.
@@ -164,6 +169,7 @@ impl RunRecord {
         c.extend(xyz("ee_r_T", "m", Quantity::EndEffector));
         c.extend(xyz("grasp_r_T", "m", Quantity::Grasp));
         c.push(("ee_to_grasp_m".into(), Quantity::EeError));
+        c.extend(xyz("target_r_T", "m", Quantity::TargetPosition));
         c.extend(
             ["x", "y", "z", "w"].iter().enumerate().map(|(k, a)| (format!("target_q_TL_{a}"), Quantity::Target(k))),
         );
@@ -205,6 +211,7 @@ impl RunRecord {
             Quantity::EndEffector(k) => step.r_ee_t_m[k],
             Quantity::Grasp(k) => step.r_grasp_t_m[k],
             Quantity::EeError => step.ee_error_m(),
+            Quantity::TargetPosition(k) => step.r_target_t_m[k],
             Quantity::Target(k) => step.q_target_xyzw[k],
             Quantity::ArmReaction(k) => step.arm_reaction_b[k],
             Quantity::BaseDisplacement => (step.r_base_t_m() - first.r_base_t_m()).norm(),

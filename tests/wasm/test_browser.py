@@ -413,3 +413,46 @@ def test_urdf_mesh_visuals_are_fetched_from_the_urdf_url_and_drawn(page, mesh_si
     assert s["missingMeshes"] == [PANDA_LINK0.replace("link0", "nolink")]
     assert len(s["meshTriangles"]) == len(uris) - 1
     assert s["message"]["kind"] == "info" and "nolink.dae" in s["message"]["text"], s["message"]
+
+
+# ---- the capture of a free target ----------------------------------------------------------
+
+
+def tan(pixels):
+    """Mask of pixels of render.js TARGET_COLOR's hue (0.62, 0.5, 0.42, Lambert-shaded): green
+    0.7-0.9 and blue 0.55-0.8 of red; the bus (blue below 0.5 of red), the links (redder) and the
+    arm boxes (blue above red) are not."""
+    return [p[0] > 30 and 0.7 * p[0] < p[1] < 0.9 * p[0] and 0.55 * p[0] < p[2] < 0.8 * p[0] for p in pixels]
+
+
+def test_capture_scenario_flies_and_the_free_target_box_moves(page, server):
+    page.call("Page.navigate", {"url": f"{server}?scenario=capture-detumble"})
+    page.wait_for("window.cfsrPage && window.cfsrPage.snapshot().ready", timeout=30, what="the page to start")
+    s = snapshot(page)
+    assert s["scenario"] == "capture-detumble" and s["message"] is None, s
+    run_until(page, 0.1)
+    pause(page)
+    w, h, ch, data = canvas_pixels(page)
+    before = tan([data[i : i + 3] for i in range(0, len(data), ch)])
+    start = snapshot(page)
+    assert len(start["targetPosition"]) == 3, "the page reads the free target's pose"
+    assert sum(before) > 0.003 * w * h, f"only {sum(before)} target-coloured pixels"
+    # The target tumbles at 3 deg/s (docs/capture.md): 15 s later its box is drawn 45 deg turned.
+    page.evaluate("""(() => { const s = document.getElementById('time-scale'); s.value = s.max;
+        s.dispatchEvent(new Event('input')); })()""")
+    click(page, "play")
+    run_until(page, 15, timeout=120)
+    pause(page)
+    s = snapshot(page)
+    assert s["capturePhase"] == "approach" and len(s["targetPosition"]) == 3
+    # Its attitude about z: 2 atan2(q_z, q_w) advanced by 3 deg/s times the time flown.
+    turn = 2 * (math.atan2(s["targetAttitude"][2], s["targetAttitude"][3])
+                - math.atan2(start["targetAttitude"][2], start["targetAttitude"][3]))
+    assert math.degrees(turn) == pytest.approx(3 * (s["t"] - start["t"]), abs=0.05)
+    _, _, _, later = canvas_pixels(page)
+    after = tan([later[i : i + 3] for i in range(0, len(later), ch)])
+    assert sum(after) > 0.003 * w * h
+    # Pixels of the box in either view that changed (silhouette and the shading of its turned faces).
+    moved = sum((b or a) and differs(data[ch * i : ch * i + 3], later[ch * i : ch * i + 3])
+                for i, (b, a) in enumerate(zip(before, after)))
+    assert moved > 0.2 * sum(before), f"only {moved} target pixels changed ({sum(before)} drawn)"

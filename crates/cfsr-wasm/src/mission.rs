@@ -1,7 +1,9 @@
 //! `Mission`: a scenario flown live, step by step, in any operation mode (the facade's
 //! `cfsr::mission::MissionRun`, as `cfsr run` and Python's `run_scenario`).
 
-use cfsr::mission::{summary_table, Mission as CoreMission, MissionError, MissionRun, Scenario, StepSample};
+use cfsr::mission::{
+    summary_table, target_size_m, Mission as CoreMission, MissionError, MissionRun, Scenario, StepSample,
+};
 use wasm_bindgen::prelude::*;
 
 use crate::robot::Robot;
@@ -14,6 +16,8 @@ struct Command {
     end_effector_t: [f64; 3],
     grasp_point_t: [f64; 3],
     target_attitude: [f64; 4],
+    target_position_t: Option<[f64; 3]>,
+    grasp_wrench_t: Option<[f64; 9]>,
     arm_reaction_b: [f64; 6],
 }
 
@@ -27,6 +31,11 @@ impl Command {
             end_effector_t: s.end_effector_t.into(),
             grasp_point_t: s.grasp_point_t.into(),
             target_attitude: [a.x, a.y, a.z, a.w],
+            target_position_t: s.target.as_ref().map(|b| b.position_t().into()),
+            grasp_wrench_t: s.grasp_wrench.as_ref().map(|w| {
+                let (p, f, m) = (w.point_t, w.force_t, w.torque_t);
+                [p.x, p.y, p.z, f.x, f.y, f.z, m.x, m.y, m.z]
+            }),
             arm_reaction_b: s.arm_reaction_b,
         }
     }
@@ -44,6 +53,11 @@ fn scenario(toml: Option<String>) -> Result<Scenario, JsError> {
         ));
     }
     Ok(s)
+}
+
+/// The error of a built-in scenario name that is none.
+fn unknown_builtin(name: &str) -> JsError {
+    JsError::new(&format!("unknown built-in scenario `{name}` (known: default, capture-detumble)"))
 }
 
 /// A scenario flown live (docs/model.md#operation-modes): the robot relative to a tumbling target in the
@@ -75,6 +89,20 @@ impl Mission {
     #[wasm_bindgen(constructor)]
     pub fn new(scenario_toml: Option<String>) -> Result<Mission, JsError> {
         Self::start(CoreMission::new(&scenario(scenario_toml)?))
+    }
+
+    /// The built-in scenario called `name` (as `cfsr run --scenario NAME`): `"default"` or
+    /// `"capture-detumble"` (a free target grasped and detumbled, docs/capture.md), on the
+    /// built-in servicer. Throws an `Error` naming the known names.
+    pub fn builtin(name: &str) -> Result<Mission, JsError> {
+        let s = Scenario::built_in(name).ok_or_else(|| unknown_builtin(name))?;
+        Self::start(CoreMission::new(&s))
+    }
+
+    /// The built-in scenario called `name` as TOML text (what `cfsr scenario NAME` prints).
+    /// Throws an `Error` naming the known names.
+    pub fn builtin_scenario(name: &str) -> Result<String, JsError> {
+        Scenario::built_in(name).map(|s| s.to_toml()).ok_or_else(|| unknown_builtin(name))
     }
 
     /// The scenario flown by `robot` (e.g. from `Robot.from_urdf_string`) instead of the
@@ -204,10 +232,51 @@ impl Mission {
         vec![base.start_time, base.end_time]
     }
 
-    /// The target box's size (3, m).
+    /// Edges of the drawn target box (3, m, target axes): a free target's inertia-equivalent
+    /// box (as in the MCAP log), else the scenario's `target.size`.
     #[wasm_bindgen(getter)]
     pub fn target_size(&self) -> Vec<f64> {
-        self.run.mission().scenario.target.size.to_vec()
+        target_size_m(&self.run.mission().scenario.target).to_vec()
+    }
+
+    /// Whether the target is a free body (`target.dynamics = "free"`, docs/capture.md).
+    #[wasm_bindgen(getter)]
+    pub fn free_target(&self) -> bool {
+        self.run.mission().scenario.target.dynamics == "free"
+    }
+
+    /// The free target's CoM at the last evaluated step (3, m, LVLH); empty with a prescribed
+    /// target (its CoM is the LVLH origin) and before the first step.
+    #[wasm_bindgen(getter)]
+    pub fn target_position(&self) -> Vec<f64> {
+        self.last.as_ref().and_then(|c| c.target_position_t).map_or_else(Vec::new, |p| p.to_vec())
+    }
+
+    /// The compliant grasp's wrench on the target at the last evaluated step while it is
+    /// engaged (9, LVLH axes): application point (the end-effector origin, m), force (N),
+    /// moment about that point (N m); empty otherwise.
+    #[wasm_bindgen(getter)]
+    pub fn grasp_wrench(&self) -> Vec<f64> {
+        self.last.as_ref().and_then(|c| c.grasp_wrench_t).map_or_else(Vec::new, |w| w.to_vec())
+    }
+
+    /// Whether the target has been captured (fixed to the end effector) so far.
+    #[wasm_bindgen(getter)]
+    pub fn captured(&self) -> bool {
+        self.run.summary().0.capture.is_some_and(|c| c.captured)
+    }
+
+    /// Capture phase at the last evaluated step: `"captured"` (rigid, detumbling), `"grasp"`
+    /// (the compliant grasp engaged) or `"approach"` (also with a prescribed target).
+    #[wasm_bindgen(getter)]
+    pub fn capture_phase(&self) -> String {
+        let grasping = self.last.as_ref().is_some_and(|c| c.grasp_wrench_t.is_some());
+        match (self.captured(), grasping) {
+            (true, _) => "captured",
+            (false, true) => "grasp",
+            (false, false) => "approach",
+        }
+        .to_owned()
     }
 
     /// Time of the last evaluated step (s; NaN before the first step).
