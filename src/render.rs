@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use cfsr_core::{config, kinematics::forward_kinematics, robots::default_servicer, spatial::Se3, Data, Model};
 use cfsr_viz::{
-    end_effector_frame, robot_scene, Camera, Image, Renderer, RobotVisuals, SceneOptions, Shape, TriMesh, View, Visual,
-    VizError, DEFAULT_FOV_Y,
+    end_effector_frame, robot_scene, Camera, Image, Renderer, RobotVisuals, SceneOptions, Shape, Target, TriMesh, View,
+    Visual, VizError, DEFAULT_FOV_Y,
 };
 use nalgebra::Vector3;
 
@@ -238,6 +238,18 @@ pub fn render_frames(
     qs: &[Vec<f64>],
     options: &FrameOptions,
 ) -> Result<Vec<Image>, VizError> {
+    render_posed_frames(renderer, robot, qs, &[], options)
+}
+
+/// [`render_frames`] with the target of frame `i` at `targets[i]` (a free target flying with
+/// the robot); frames past the end of `targets` draw `options.scene.target`.
+pub fn render_posed_frames(
+    renderer: &Renderer,
+    robot: &RenderRobot,
+    qs: &[Vec<f64>],
+    targets: &[Target],
+    options: &FrameOptions,
+) -> Result<Vec<Image>, VizError> {
     let model = &robot.model;
     let mut data = Box::new(Data::new());
     let ee = end_effector_frame(model);
@@ -248,7 +260,8 @@ pub fn render_frames(
     }
     let scenes = (0..qs.len())
         .map(|i| {
-            let scene = SceneOptions { trail: trail[..=i].to_vec(), ..options.scene.clone() };
+            let target = targets.get(i).copied().or(options.scene.target);
+            let scene = SceneOptions { trail: trail[..=i].to_vec(), target, ..options.scene.clone() };
             robot_scene(model, &mut data, &robot.visuals, &qs[i], &scene)
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -262,8 +275,8 @@ pub fn render_frames(
     scenes.iter().map(|scene| renderer.render(scene, &camera, options.width, options.height)).collect()
 }
 
-/// [`render_frames`] written as `dir/frame_00000.png`, `frame_00001.png`, … (the directory is
-/// created). Returns the paths.
+/// [`render_posed_frames`] written as `dir/frame_00000.png`, `frame_00001.png`, … (the
+/// directory is created). Returns the paths.
 ///
 /// For `cfsr run --frames DIR --fps N`: pick the recording's samples with [`frame_samples`],
 /// pass their configurations here, and for an animation also
@@ -272,10 +285,11 @@ pub fn render_sequence(
     renderer: &Renderer,
     robot: &RenderRobot,
     qs: &[Vec<f64>],
+    targets: &[Target],
     dir: &Path,
     options: &FrameOptions,
 ) -> Result<Vec<PathBuf>, VizError> {
-    let images = render_frames(renderer, robot, qs, options)?;
+    let images = render_posed_frames(renderer, robot, qs, targets, options)?;
     std::fs::create_dir_all(dir).map_err(|e| VizError::Image(format!("cannot create {}: {e}", dir.display())))?;
     images
         .iter()
@@ -348,7 +362,7 @@ mod tests {
         let scene = SceneOptions { lvlh_axes: false, ..SceneOptions::default() };
         let options = FrameOptions { width: 320, height: 240, scene, ..FrameOptions::default() };
         let dir = std::env::temp_dir().join(format!("cfsr_render_sequence_{}", std::process::id()));
-        let paths = render_sequence(&renderer, &robot, &qs, &dir, &options).unwrap();
+        let paths = render_sequence(&renderer, &robot, &qs, &[], &dir, &options).unwrap();
         assert_eq!(paths.len(), 4);
         // Trail-coloured pixels (cyan, possibly blended with the background at its edges): a
         // red share under 0.13 and a green share over 0.3, which no other colour in the scene has.

@@ -68,7 +68,7 @@ pub struct Figure4Args {
 }
 
 /// One logged step kept for rendering: time (s), configuration, target attitude (target →
-/// LVLH, `[x, y, z, w]`), grasp point (LVLH, m).
+/// LVLH, `[x, y, z, w]`) and CoM (LVLH, m), grasp point (LVLH, m).
 pub struct RunSample {
     /// Time (s).
     pub t: f64,
@@ -76,6 +76,8 @@ pub struct RunSample {
     pub q: Vec<f64>,
     /// Target attitude `[x, y, z, w]`.
     pub target_xyzw: [f64; 4],
+    /// Target CoM (m, LVLH): a free target's, the origin for a prescribed one.
+    pub target_t: [f64; 3],
     /// Grasp point (m, LVLH).
     pub grasp_t: [f64; 3],
 }
@@ -84,7 +86,13 @@ impl RunSample {
     /// The parts of a logged step a frame needs.
     pub fn of(s: &StepSample) -> Self {
         let a = s.target_attitude.coords;
-        Self { t: s.t, q: s.q.to_vec(), target_xyzw: [a.x, a.y, a.z, a.w], grasp_t: s.grasp_point_t.into() }
+        Self {
+            t: s.t,
+            q: s.q.to_vec(),
+            target_xyzw: [a.x, a.y, a.z, a.w],
+            target_t: s.target.as_ref().map_or([0.0; 3], |b| b.position_t().into()),
+            grasp_t: s.grasp_point_t.into(),
+        }
     }
 }
 
@@ -175,24 +183,31 @@ pub fn write_frames(scenario: &Scenario, samples: &[RunSample], out: FramesOut, 
     let picked = crate::render::frame_samples(&t, fps);
     let qs: Vec<Vec<f64>> = picked.iter().map(|&i| samples[i].q.clone()).collect();
     let last = &samples[*picked.last().ok_or("no samples to render")?];
-    let rotation =
-        crate::core::spatial::unit_quaternion_xyzw("target attitude", last.target_xyzw).map_err(|e| e.to_string())?;
+    // The target of each frame at its pose, drawn as the log draws it (a free target's inertia box).
+    let size = crate::mission::target_size_m(&scenario.target).into();
+    let targets = picked
+        .iter()
+        .map(|&i| {
+            let s = &samples[i];
+            let rotation = crate::core::spatial::unit_quaternion_xyzw("target attitude", s.target_xyzw)
+                .map_err(|e| e.to_string())?;
+            Ok(Target { size, pose: Se3::new(rotation.to_rotation_matrix().into_inner(), s.target_t.into()) })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     let mut options = FrameOptions::default();
-    options.scene.target = Some(Target {
-        size: scenario.target.size.into(),
-        pose: Se3::new(rotation.to_rotation_matrix().into_inner(), Vector3::zeros()),
-    });
+    options.scene.target = targets.last().copied();
     options.scene.grasp_point = Some(last.grasp_t.into());
     let renderer = Renderer::new().map_err(|e| e.to_string())?;
     match out {
         FramesOut::Pngs(dir) => {
-            let paths =
-                crate::render::render_sequence(&renderer, &robot, &qs, dir, &options).map_err(|e| e.to_string())?;
+            let paths = crate::render::render_sequence(&renderer, &robot, &qs, &targets, dir, &options)
+                .map_err(|e| e.to_string())?;
             Ok(format!("{} frames in {}", paths.len(), dir.display()))
         }
         FramesOut::Gif(path, width, height) => {
             let options = FrameOptions { width, height, ..options };
-            let images = crate::render::render_frames(&renderer, &robot, &qs, &options).map_err(|e| e.to_string())?;
+            let images = crate::render::render_posed_frames(&renderer, &robot, &qs, &targets, &options)
+                .map_err(|e| e.to_string())?;
             let bytes = cfsr_viz::encode_gif(&images, fps).map_err(|e| e.to_string())?;
             crate::output_file::write_file(path, &bytes).map_err(|e| e.to_string())?;
             Ok(format!("animation: {} ({} frames at {fps} per simulated second)", path.display(), images.len()))
