@@ -3,7 +3,15 @@
 
 use std::collections::BTreeSet;
 
-use cfsr::mission::{scenario_reference_markdown, ModeSwitch, Scenario, FIELDS};
+use cfsr::mission::{scenario_reference_markdown, BodyOverride, ModeSwitch, Scenario, FIELDS};
+
+/// `robot.bodies.NAME.LEAF` as the key table writes it, `robot.bodies.<name>.LEAF`.
+fn named_table_key(key: &str) -> String {
+    match key.strip_prefix("robot.bodies.").and_then(|rest| rest.split_once('.')) {
+        Some((_, leaf)) => format!("robot.bodies.<name>.{leaf}"),
+        None => key.to_owned(),
+    }
+}
 
 /// Dotted keys of every leaf of `table` (`a.b[].c` for arrays of tables).
 fn leaf_keys(prefix: &str, table: &toml::Table, out: &mut BTreeSet<String>) {
@@ -17,7 +25,7 @@ fn leaf_keys(prefix: &str, table: &toml::Table, out: &mut BTreeSet<String>) {
                 }
             }
             _ => {
-                out.insert(key);
+                out.insert(named_table_key(&key));
             }
         }
     }
@@ -54,6 +62,10 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
     s.output.mcap = Some("run.mcap".into());
     s.target.dynamics = "free".into();
     s.capture.close_time = Some(45.0);
+    s.robot.bodies.insert(
+        "base".into(),
+        BodyOverride { mass: Some(500.0), com: Some([0.0; 3]), inertia: Some([100.0, 110.0, 120.0, 0.0, 0.0, 0.0]) },
+    );
     s.mode.switches.push(ModeSwitch { t: 10.0, mode: "free_floating".into() });
     let table: toml::Table = toml::from_str(&s.to_toml()).unwrap();
     let mut serialised = BTreeSet::new();

@@ -3,8 +3,19 @@
 
 use cfsr::mission::{Field, Kind, Limit, Scenario, ScenarioError, FIELDS};
 
+/// The body named in the documents of `KEY.<name>.LEAF` fields (the default servicer's base).
+const BODY: &str = "base";
+
+/// The key of `field` as a document names it (`<name>` replaced by [`BODY`]).
+fn concrete_key(field: &Field) -> String {
+    field.key.replace("<name>", BODY)
+}
+
 /// A TOML document that sets only `field` to `value` (a mode switch gets a valid partner key).
 fn document(field: &Field, value: &str) -> String {
+    if let Some((table, leaf)) = field.key.split_once(".<name>.") {
+        return format!("[{table}.{BODY}]\n{leaf} = {value}\n");
+    }
     match field.key.split_once('.') {
         None => format!("{} = {value}\n", field.key),
         Some((section, leaf)) => match leaf.split_once("[].") {
@@ -125,8 +136,9 @@ fn every_key_rejects_values_outside_its_range_naming_the_key() {
                 Err(e) => e,
             };
             let message = err.to_string();
-            assert_eq!(base_key(&err), field.key, "{text:?}: {message}");
-            assert!(message.contains(field.key.split("[]").next().unwrap()), "{text:?}: {message}");
+            let key = concrete_key(field);
+            assert_eq!(base_key(&err), key, "{text:?}: {message}");
+            assert!(message.contains(key.split("[]").next().unwrap()), "{text:?}: {message}");
             assert!(!message.contains('\n') && message.len() < 400, "{text:?}: {message}");
             checked += 1;
         }
