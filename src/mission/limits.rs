@@ -27,8 +27,12 @@ const SAMPLE_BASE_BYTES: f64 = 2500.0;
 const TRANSFORM_BYTES: f64 = 330.0;
 /// Bytes per number in `/state` and `/wrench` (q, v, tau).
 const NUMBER_BYTES: f64 = 25.0;
-/// Bytes of the end-effector trail at its longest (400 points on `/markers`).
-const TRAIL_BYTES: f64 = 400.0 * 75.0;
+/// Bytes of the end-effector trail per sample: up to 32 recent points on `/markers`, and a
+/// keyframe of at most 1024 points on `/trail` every 32 samples.
+const TRAIL_BYTES: f64 = (32.0 + 1024.0 / 32.0) * 75.0;
+/// Least zstd compression assumed for the chunks of a log (the default run's log compresses
+/// about 6.5 to 1).
+const COMPRESSION_RATIO_FLOOR: f64 = 4.0;
 
 /// How big a run is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,7 +60,8 @@ pub fn run_size(scenario: &Scenario, model: &Model) -> RunSize {
     let samples = (steps / s.log_every.max(1) as f64).floor() + 2.0;
     let transforms = (model.n_bodies() + model.frames().len() + 1) as f64;
     let numbers = (model.nq() + 2 * model.nv()) as f64;
-    let per_sample = SAMPLE_BASE_BYTES + TRANSFORM_BYTES * transforms + NUMBER_BYTES * numbers + TRAIL_BYTES;
+    let per_sample = (SAMPLE_BASE_BYTES + TRANSFORM_BYTES * transforms + NUMBER_BYTES * numbers + TRAIL_BYTES)
+        / COMPRESSION_RATIO_FLOOR;
     RunSize { steps, log_bytes: samples * per_sample }
 }
 

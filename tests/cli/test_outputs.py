@@ -161,8 +161,8 @@ def test_huge_step_counts_are_refused_quickly(tmp_path, key, value):
 
 
 def test_the_log_size_limit_names_the_keys_and_the_flag(tmp_path):
-    """5e5 steps are under the step limit, but logging each one is estimated over 2 GB."""
-    text = short_scenario(10000.0).replace("log_every = 5", "log_every = 1")
+    """5e6 steps are under the step limit, but logging each one is estimated over 2 GB."""
+    text = short_scenario(100000.0).replace("log_every = 5", "log_every = 1")
     case = tmp_path / "s.toml"
     case.write_text(text)
     p = run(["run", "--quiet", str(case), "--mcap", str(tmp_path / "x.mcap")], timeout=60)
@@ -172,10 +172,10 @@ def test_the_log_size_limit_names_the_keys_and_the_flag(tmp_path):
 def test_the_log_size_estimate_bounds_the_real_log(tmp_path):
     """The per-sample estimate behind the limit bounds a real log from above, within a factor 4."""
     big = tmp_path / "big.toml"
-    big.write_text(short_scenario(10000.0).replace("log_every = 5", "log_every = 1"))
+    big.write_text(short_scenario(100000.0).replace("log_every = 5", "log_every = 1"))
     p = run(["run", "--quiet", str(big), "--mcap", str(tmp_path / "x.mcap")], timeout=60)
     estimate_gb = float(re.search(r"estimated at ([0-9.]+) GB", p.stderr).group(1))
-    estimate_per_sample = estimate_gb * 1e9 / (10000 / 0.02 + 2)
+    estimate_per_sample = estimate_gb * 1e9 / (100000 / 0.02 + 2)
     case = tmp_path / "s.toml"
     case.write_text(short_scenario(20.0))
     mcap = tmp_path / "x.mcap"

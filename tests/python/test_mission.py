@@ -60,7 +60,7 @@ def test_runs_over_the_limits_are_refused_before_they_start(tmp_path):
     start = time.monotonic()
     with pytest.raises(ValueError, match=r"simulation\.duration.*simulation\.dt.*allow_large=True"):
         cfsr.run_scenario(long_run)
-    big_log = "[simulation]\nduration = 10000.0\ndt = 0.02\nlog_every = 1\n"
+    big_log = "[simulation]\nduration = 100000.0\ndt = 0.02\nlog_every = 1\n"
     with pytest.raises(ValueError, match=r"log_every.*allow_large=True"):
         cfsr.run_scenario(big_log, mcap=str(tmp_path / "x.mcap"))
     assert time.monotonic() - start < 10
