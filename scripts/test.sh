@@ -3,7 +3,7 @@
 # suite. Idempotent; safe to rerun.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-step() { printf '\n== %s\n' "$*"; }
+step() { printf '\n== %s  (%s)\n' "$*" "$(date -u +%H:%M:%S)"; }
 
 step "toolchain: rustup components and targets"
 rustup component add rustfmt clippy >/dev/null
