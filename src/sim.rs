@@ -4,7 +4,7 @@
 use crate::core::{
     config::check_vector,
     dynamics::{kinetic_energy, momentum},
-    integrate::{dopri5_advance, rk4_step, ForceProvider, Tolerances},
+    integrate::{dopri5_advance, rk4_step_sharing, ForceProvider, StageForces, Tolerances},
     kinematics::center_of_mass,
     kinematics::forward_kinematics,
     orbit::Environment,
@@ -13,6 +13,11 @@ use crate::core::{
 
 /// What a control law writes: `tau(t, q, v)` in the public layout.
 pub type Control<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), Error> + 'a;
+
+/// A control law `tau(t, q, v)` that may hand the integrator stage the environment's action
+/// at the stage state (returns `true` when it wrote it into the [`StageForces`]; see
+/// [`rk4_step_sharing`]).
+pub type SharingControl<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64], &mut StageForces) -> Result<bool, Error> + 'a;
 
 /// How each `dt` is integrated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,6 +152,13 @@ impl Simulator {
     /// Advances by `dt` under `control` (evaluated at the stage times): one RK4 step, or
     /// adaptive DP5(4) sub-steps meeting the tolerances.
     pub fn step(&mut self, control: &mut Control<'_>) -> Result<(), Error> {
+        self.step_sharing(&mut |t, q, v, tau, _| control(t, q, v, tau).map(|()| false))
+    }
+
+    /// [`Simulator::step`] under a law that may hand each RK4 stage the environment's action it
+    /// evaluated at the stage state ([`rk4_step_sharing`]; the adaptive integrator evaluates
+    /// its own).
+    pub fn step_sharing(&mut self, control: &mut SharingControl<'_>) -> Result<(), Error> {
         let env = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         if let Integrator::Dopri5(tolerances) = self.integrator {
             // Integrate a copy in place, so a failed step leaves the state unchanged.
@@ -160,7 +172,9 @@ impl Simulator {
                 self.t + self.dt,
                 &mut self.q_next,
                 &mut self.v_next,
-                |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| control(t, q, v, tau),
+                |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
+                    control(t, q, v, tau, &mut StageForces::default()).map(|_| ())
+                },
                 tolerances,
                 self.adaptive_step,
                 1_000_000,
@@ -169,7 +183,7 @@ impl Simulator {
             self.commit_step();
             return Ok(());
         }
-        rk4_step(
+        rk4_step_sharing(
             &self.model,
             &mut self.data,
             env,
@@ -177,7 +191,7 @@ impl Simulator {
             self.dt,
             &self.q,
             &self.v,
-            |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| control(t, q, v, tau),
+            |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| control(t, q, v, tau, forces),
             &mut self.q_next,
             &mut self.v_next,
         )?;

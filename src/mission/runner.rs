@@ -146,7 +146,12 @@ impl Mission {
     /// End-effector position (m, reference frame) at `q`; leaves its kinematics in `data`.
     pub(super) fn end_effector_position(&self, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>, crate::core::Error> {
         forward_kinematics(&self.model, data, q)?;
-        Ok(data.frame_placements[self.end_effector].translation)
+        Ok(self.end_effector_of(data))
+    }
+
+    /// End-effector position (m, reference frame) in the forward kinematics held by `data`.
+    pub(super) fn end_effector_of(&self, data: &Data) -> Vector3<f64> {
+        data.frame_placements[self.end_effector].translation
     }
 
     /// The mode named by the schedule at time `t` (`mode_override` replaces the schedule).

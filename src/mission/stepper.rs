@@ -10,7 +10,7 @@ use super::{Divergence, Metrics, Mission, MissionError, Series, Summary, MODE_NA
 use crate::core::{
     control::{joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, Pd, Pose},
     dynamics::{arm_reaction_on_base, ExternalForces, RootMotion},
-    integrate::ForceProvider,
+    integrate::{ForceProvider, StageForces},
     kinematics::forward_kinematics,
     orbit::Environment,
     target::{BodyState, GraspWrench},
@@ -62,7 +62,8 @@ enum Law {
 }
 
 impl Law {
-    /// The generalized force at `(t, q, v)`.
+    /// The generalized force at `(t, q, v)`, and whether `forces` holds the provider's action
+    /// at that state (the mission's controller evaluates it, the detumble does not).
     #[allow(clippy::too_many_arguments)]
     fn compute(
         &self,
@@ -73,10 +74,11 @@ impl Law {
         q: &[f64],
         v: &[f64],
         zero: &[f64],
-    ) -> Result<ControlOutput, crate::core::Error> {
+        forces: &mut StageForces,
+    ) -> Result<(ControlOutput, bool), crate::core::Error> {
         match self {
-            Law::Mission(c) => c.compute(model, data, provider, t, q, v, zero),
-            Law::Detumble(d) => d.compute(model, data, provider, t, q, v),
+            Law::Mission(c) => Ok((c.compute_sharing(model, data, provider, t, q, v, zero, forces)?, true)),
+            Law::Detumble(d) => Ok((d.compute(model, data, provider, t, q, v)?, false)),
         }
     }
 
@@ -344,21 +346,31 @@ impl MissionRun {
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let data = &mut self.data;
-        let mut out = law.compute(model, data, provider, t, q, v, zero)?;
+        let mut forces = StageForces::default();
+        let (mut out, shared) = law.compute(model, data, provider, t, q, v, zero, &mut forces)?;
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
         }
-        // The arm's reaction on the base, from the RNEA of the accelerations just commanded.
+        // The arm's reaction on the base, from the RNEA of the accelerations just commanded, with
+        // the environment's action at this state (the controller's when it evaluated it).
         let accel = data.ddq;
-        let mut fext = ExternalForces::zero();
         forward_kinematics(model, data, q)?;
-        let root = match provider {
-            Some(p) => p.forces(model, data, t, v, &mut fext)?,
-            None => RootMotion::INERTIAL,
-        };
+        // Read before the RNEA overwrites the kinematics (the servicer alone once rigidified).
+        let end_effector_now = self.stack.is_none().then(|| mission.end_effector_of(data));
+        if !shared {
+            forces.fext = ExternalForces::zero();
+            forces.root = match provider {
+                Some(p) => p.forces(model, data, t, v, &mut forces.fext)?,
+                None => RootMotion::INERTIAL,
+            };
+        }
+        let (root, fext) = (&forces.root, &forces.fext);
         let arm_reaction_b =
-            arm_reaction_on_base(model, data, q, v, &accel.as_slice()[..model.nv()], &root, Some(&fext))?;
-        let end_effector_t = mission.end_effector_position(data, q)?;
+            arm_reaction_on_base(model, data, q, v, &accel.as_slice()[..model.nv()], root, Some(fext))?;
+        let end_effector_t = match end_effector_now {
+            Some(r) => r,
+            None => mission.end_effector_position(data, q)?,
+        };
         let (grasp_point_t, target) = match &self.capture {
             Some(c) => (c.grasp_point_t(model, data, q, v)?, Some(c.state(model, data, q, v)?)),
             None => (mission.target().grasp_point(t).position_t, None),
@@ -424,20 +436,24 @@ impl MissionRun {
         let (q0, v0) = (&mut q0_buf[..model.nq()], &mut v0_buf[..model.nv()]);
         q0.copy_from_slice(self.sim.q());
         v0.copy_from_slice(self.sim.v());
-        let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
-            let out = e.law.compute(model, control_data, provider, t, q, v, zero)?;
+        // The law hands each stage the environment's action it evaluated (docs/performance.md).
+        let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| {
+            let (out, shared) = e.law.compute(model, control_data, provider, t, q, v, zero, forces)?;
             tau.copy_from_slice(&out.tau[..tau.len()]);
             match hook.as_mut() {
-                Some(h) => h(t, q, v, tau),
-                None => Ok(()),
+                Some(h) => h(t, q, v, tau).map(|()| shared),
+                None => Ok(shared),
             }
         };
         let compliant = self.capture.as_ref().is_some_and(Capture::is_compliant);
         let rigidified = match self.capture.as_mut().filter(|_| compliant) {
             Some(c) => {
-                c.step_compliant(&mut self.sim, self.environment.as_ref(), self.mission.end_effector(), &mut law)
+                let mut scratch = StageForces::default();
+                let mut plain =
+                    |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| law(t, q, v, tau, &mut scratch).map(|_| ());
+                c.step_compliant(&mut self.sim, self.environment.as_ref(), self.mission.end_effector(), &mut plain)
             }
-            None => self.sim.step(&mut law).map(|()| false),
+            None => self.sim.step_sharing(&mut law).map(|()| false),
         }
         .map_err(|source| MissionError::Step { t_s: t, source })?;
         if rigidified {

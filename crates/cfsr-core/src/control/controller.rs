@@ -11,7 +11,7 @@ use super::{
 use crate::{
     config::{base_placement, base_rotation, check_vector},
     dynamics::{hybrid_dynamics, ExternalForces, RootMotion},
-    integrate::ForceProvider,
+    integrate::{ForceProvider, StageForces},
     kinematics::forward_kinematics,
     Data, Error, JointKind, Model, Result, MAX_NV,
 };
@@ -211,15 +211,35 @@ impl Controller {
         v: &[f64],
         joint_torque: &[f64],
     ) -> Result<ControlOutput> {
+        let mut forces = StageForces::default();
+        self.compute_sharing(model, data, environment, t, q, v, joint_torque, &mut forces)
+    }
+
+    /// [`Self::compute`], leaving in `forces` the environment's action at `(t, q, v)` that the
+    /// feed-forward used (an inertial frame and no forces without an environment), for an
+    /// integrator stage at the same state to reuse ([`crate::integrate::rk4_step_sharing`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute_sharing(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        environment: Option<&dyn ForceProvider>,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        joint_torque: &[f64],
+        forces: &mut StageForces,
+    ) -> Result<ControlOutput> {
         let (nv, n) = (model.nv(), model.n_joints());
         check_vector("v", v, nv)?;
         check_vector("joint_torque", joint_torque, n)?;
         forward_kinematics(model, data, q)?;
-        let mut fext = ExternalForces::zero();
-        let root = match environment {
-            Some(env) => env.forces(model, data, t, v, &mut fext)?,
+        forces.fext = ExternalForces::zero();
+        forces.root = match environment {
+            Some(env) => env.forces(model, data, t, v, &mut forces.fext)?,
             None => RootMotion::INERTIAL,
         };
+        let (root, fext) = (&forces.root, &forces.fext);
         let base = base_placement(model, q)?;
         let r = base.rotation;
         let q_tb = base_rotation(q)?;
@@ -327,7 +347,7 @@ impl Controller {
             }
         }
 
-        hybrid_dynamics(model, data, q, v, &prescribed[..nv], &accel[..nv], &tau[..nv], &root, Some(&fext))?;
+        hybrid_dynamics(model, data, q, v, &prescribed[..nv], &accel[..nv], &tau[..nv], root, Some(fext))?;
         out.tau[..nv].copy_from_slice(&data.tau.as_slice()[..nv]);
         if self.base_reference(t).is_none() {
             out.tau[..6].fill(0.0);

@@ -1,4 +1,4 @@
-use super::{configuration_rate, normalize_configuration, stage_acceleration, ForceProvider};
+use super::{configuration_rate, normalize_configuration, stage_acceleration, ForceProvider, StageForces};
 use crate::{config::check_vector, Data, Error, Model, Result, MAX_NQ, MAX_NV};
 
 /// Error tolerances of the adaptive integrator: a component is accurate enough when its
@@ -76,6 +76,9 @@ where
     let mut qs = [0.0; MAX_NQ];
     let mut vs = [0.0; MAX_NV];
     let mut stats = AdaptiveStats::default();
+    let mut forces = StageForces::default();
+    let mut sharing =
+        |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], _: &mut StageForces| control(t, q, v, tau).map(|()| false);
     let (mut t, mut h) = (t0, h0.min(t1 - t0));
     let h_min = 1e-12 * (t1 - t0);
     while t < t1 {
@@ -92,8 +95,8 @@ where
             }
             configuration_rate(model, &qs[..nq], &vs[..nv], &mut kq[s][..nq])?;
             normalize_configuration(model, &mut qs[..nq])?;
-            let accel =
-                stage_acceleration(model, data, environment, t + C[s] * h_step, &qs[..nq], &vs[..nv], &mut control)?;
+            let (t_s, q_s, v_s) = (t + C[s] * h_step, &qs[..nq], &vs[..nv]);
+            let accel = stage_acceleration(model, data, environment, t_s, q_s, v_s, &mut sharing, &mut forces)?;
             kv[s][..nv].copy_from_slice(accel);
         }
         // Error norm (RMS of the scaled estimates) over q and v.

@@ -1,11 +1,13 @@
-use super::ForceProvider;
+use super::{ForceProvider, StageForces};
 use crate::{
     dynamics::{aba, ExternalForces, RootMotion},
     kinematics::forward_kinematics,
     Data, Model, Result, MAX_NV,
 };
 
-/// `v̇` at one stage: environment forces at `t`, the control, then the ABA.
+/// `v̇` at one stage: the control, the environment forces at `t` (those the control left in
+/// `forces` when it returns `true`, else evaluated here), then the ABA.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn stage_acceleration<'d, C>(
     model: &Model,
     data: &'d mut Data,
@@ -14,19 +16,22 @@ pub(crate) fn stage_acceleration<'d, C>(
     q: &[f64],
     v: &[f64],
     control: &mut C,
+    forces: &mut StageForces,
 ) -> Result<&'d [f64]>
 where
-    C: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
+    C: FnMut(f64, &[f64], &[f64], &mut [f64], &mut StageForces) -> Result<bool>,
 {
     let mut tau = [0.0; MAX_NV];
-    control(t, q, v, &mut tau[..model.nv()])?;
+    let shared = control(t, q, v, &mut tau[..model.nv()], forces)?;
     match environment {
         None => aba(model, data, q, v, &tau[..model.nv()], &RootMotion::INERTIAL, None),
         Some(env) => {
-            forward_kinematics(model, data, q)?;
-            let mut fext = ExternalForces::zero();
-            let root = env.forces(model, data, t, v, &mut fext)?;
-            aba(model, data, q, v, &tau[..model.nv()], &root, Some(&fext))
+            if !shared {
+                forward_kinematics(model, data, q)?;
+                forces.fext = ExternalForces::zero();
+                forces.root = env.forces(model, data, t, v, &mut forces.fext)?;
+            }
+            aba(model, data, q, v, &tau[..model.nv()], &forces.root, Some(&forces.fext))
         }
     }
 }
