@@ -135,6 +135,13 @@ impl FrameTransform {
             rotation: Quaternion::from_rotation(&m.rotation),
         }
     }
+
+    /// Moves the transform to the placement `parent_M_child` at `timestamp` (frames unchanged).
+    pub fn set_placement(&mut self, timestamp: Time, m: &Se3) {
+        self.timestamp = timestamp;
+        self.translation = Vector3::from(&m.translation);
+        self.rotation = Quaternion::from_rotation(&m.rotation);
+    }
 }
 
 /// `foxglove.FrameTransforms`: a batch of transforms.

@@ -45,7 +45,7 @@ pub mod visuals;
 
 use std::{
     borrow::Cow,
-    collections::{hash_map::Entry, BTreeMap, HashMap},
+    collections::{BTreeMap, HashMap},
     fmt,
     fs::File,
     io::BufWriter,
@@ -249,6 +249,11 @@ pub struct McapLog {
     trail_channel: Channel,
     arrows: Channel,
     json: HashMap<String, Channel>,
+    /// The message being serialised (reused: no allocation once grown).
+    buf: Vec<u8>,
+    /// The `/tf` batch of the last [`McapLog::log_frames`]: one transform per edge of the
+    /// frame tree and `lvlh → target`, names fixed, poses updated in place.
+    transforms: Vec<FrameTransform>,
 }
 
 /// Chunk compression: zstd natively, none for wasm32 (the zstd C library does not build there).
@@ -291,6 +296,7 @@ impl McapLog {
         let markers = add_channel(&mut writer, MARKERS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
         let trail_channel = add_channel(&mut writer, TRAIL_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
         let arrows = add_channel(&mut writer, ARROWS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let t0_stamp = Time::from_nanos(setup.epoch_unix_ns);
         let mut log = McapLog {
             writer: Some(writer),
             path: path.to_owned(),
@@ -307,12 +313,18 @@ impl McapLog {
             trail_channel,
             arrows,
             json: HashMap::new(),
+            buf: Vec::new(),
+            transforms: Vec::new(),
         };
+        let origin = Se3::identity();
+        log.transforms =
+            log.edges.iter().map(|e| FrameTransform::from_placement(t0_stamp, &e.parent, &e.child, &origin)).collect();
+        log.transforms.push(FrameTransform::from_placement(t0_stamp, LVLH_FRAME, TARGET_FRAME, &origin));
         let t0 = Time::from_nanos(setup.epoch_unix_ns);
         let mut entities = bodies;
         entities.push(scene::target_entity(TARGET_FRAME, size, t0));
         let update = SceneUpdate { deletions: foxglove::EmptyList, entities };
-        write(&mut log.writer, &mut log.scene, setup.epoch_unix_ns, &update)?;
+        write(&mut log.writer, &mut log.buf, &mut log.scene, setup.epoch_unix_ns, &update)?;
         Ok(log)
     }
 
@@ -335,19 +347,21 @@ impl McapLog {
         let lvlh_target = target.placement()?;
         forward_kinematics(&self.model, &mut self.data, q)?;
         let stamp = Time::from_nanos(ns);
-        let mut transforms: Vec<FrameTransform> = self
-            .edges
-            .iter()
-            .map(|e| {
-                let m = match e.placement {
-                    Placement::Joint(i) => self.data.joint_placements[i],
-                    Placement::Fixed(m) => m,
-                };
-                FrameTransform::from_placement(stamp, &e.parent, &e.child, &m)
-            })
-            .collect();
-        transforms.push(FrameTransform::from_placement(stamp, LVLH_FRAME, TARGET_FRAME, &lvlh_target));
-        write(&mut self.writer, &mut self.tf, ns, &FrameTransforms { transforms })
+        let mut transforms = std::mem::take(&mut self.transforms);
+        for (transform, e) in transforms.iter_mut().zip(&self.edges) {
+            let m = match e.placement {
+                Placement::Joint(i) => self.data.joint_placements[i],
+                Placement::Fixed(m) => m,
+            };
+            transform.set_placement(stamp, &m);
+        }
+        if let Some(target) = transforms.last_mut() {
+            target.set_placement(stamp, &lvlh_target);
+        }
+        let batch = FrameTransforms { transforms };
+        let written = write(&mut self.writer, &mut self.buf, &mut self.tf, ns, &batch);
+        self.transforms = batch.transforms;
+        written
     }
 
     /// Writes `value` as JSON on `topic` at time `t` (s). The channel is created on first use,
@@ -359,15 +373,16 @@ impl McapLog {
         if topic.is_empty() || SCENE_TOPICS.contains(&topic) {
             return Err(McapLogError::Invalid(format!("topic `{topic}` is empty or reserved for the 3-D view")));
         }
-        let channel = match self.json.entry(topic.to_owned()) {
-            Entry::Occupied(e) => e.into_mut(),
-            Entry::Vacant(e) => {
-                let name = format!("cfsr.{}", topic.trim_start_matches('/').replace('/', "."));
-                let schema = schemas::infer(&serde_json::to_value(value)?);
-                e.insert(add_channel(writer(&mut self.writer)?, topic, &name, &schema)?)
-            }
+        if !self.json.contains_key(topic) {
+            let name = format!("cfsr.{}", topic.trim_start_matches('/').replace('/', "."));
+            let schema = schemas::infer(&serde_json::to_value(value)?);
+            let channel = add_channel(writer(&mut self.writer)?, topic, &name, &schema)?;
+            self.json.insert(topic.to_owned(), channel);
+        }
+        let Some(channel) = self.json.get_mut(topic) else {
+            return Err(McapLogError::Invalid(format!("topic `{topic}` has no channel")));
         };
-        write(&mut self.writer, channel, ns, value)
+        write(&mut self.writer, &mut self.buf, channel, ns, value)
     }
 
     /// Writes the markers of one step at time `t` (s): on [`MARKERS_TOPIC`] the grasp point
@@ -386,16 +401,28 @@ impl McapLog {
             if let Some(keyframe) = self.trail.push(p) {
                 let e = markers::trail_entity(stamp, LVLH_FRAME, markers::TRAIL_ENTITY_ID, keyframe);
                 let update = SceneUpdate { deletions: foxglove::EmptyList, entities: vec![e] };
-                write(&mut self.writer, &mut self.trail_channel, ns, &update)?;
+                write(&mut self.writer, &mut self.buf, &mut self.trail_channel, ns, &update)?;
             }
             let recent = self.trail.recent();
             entities.push(markers::trail_entity(stamp, LVLH_FRAME, markers::TRAIL_RECENT_ENTITY_ID, recent));
         }
-        write(&mut self.writer, &mut self.markers, ns, &SceneUpdate { deletions: foxglove::EmptyList, entities })?;
+        write(
+            &mut self.writer,
+            &mut self.buf,
+            &mut self.markers,
+            ns,
+            &SceneUpdate { deletions: foxglove::EmptyList, entities },
+        )?;
         if m.commanded_B.is_some() || m.arm_reaction_B.is_some() {
-            let base = self.model.body_names()[0].to_string();
-            let entities = markers::arrow_entities(stamp, &base, m, &self.arrow_scale)?;
-            write(&mut self.writer, &mut self.arrows, ns, &SceneUpdate { deletions: foxglove::EmptyList, entities })?;
+            let base = self.model.body_names()[0].as_str();
+            let entities = markers::arrow_entities(stamp, base, m, &self.arrow_scale)?;
+            write(
+                &mut self.writer,
+                &mut self.buf,
+                &mut self.arrows,
+                ns,
+                &SceneUpdate { deletions: foxglove::EmptyList, entities },
+            )?;
         }
         Ok(())
     }
@@ -484,21 +511,24 @@ fn add_channel(w: &mut Writer, topic: &str, name: &str, schema: &serde_json::Val
     Ok(Channel { id, sequence: 0 })
 }
 
-/// Serialises `message` and writes it on `channel` at log time `ns`.
+/// Serialises `message` into `buf` (cleared first, its capacity kept from one message to the
+/// next) and writes it on `channel` at log time `ns`.
 fn write<T: Serialize>(
     w: &mut Option<Writer>,
+    buf: &mut Vec<u8>,
     channel: &mut Channel,
     ns: u64,
     message: &T,
 ) -> Result<(), McapLogError> {
-    let data = serde_json::to_vec(message)?;
+    buf.clear();
+    serde_json::to_writer(&mut *buf, message)?;
     let header = mcap::records::MessageHeader {
         channel_id: channel.id,
         sequence: channel.sequence,
         log_time: ns,
         publish_time: ns,
     };
-    writer(w)?.write_to_known_channel(&header, &data)?;
+    writer(w)?.write_to_known_channel(&header, buf)?;
     channel.sequence = channel.sequence.wrapping_add(1);
     Ok(())
 }

@@ -4,12 +4,43 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use serde_json::json;
+use serde::Serialize;
 
 use super::{Mission, MissionError, RunObserver, Scenario, Series, StepSample, Summary, MODE_NAMES};
 use crate::mcap_log::{
     target::target_box_m, ArrowScale, BaseWrench, GraspArrows, LogSetup, Markers, McapLog, McapLogError, TargetPose,
 };
+
+/// `/state`: time (s), mode, `q` and `v` (public layouts). The fields of the numeric topics
+/// are declared in alphabetical order, the order of their JSON keys in the log.
+#[derive(Serialize)]
+struct StateMessage<'a> {
+    mode: &'a str,
+    q: &'a [f64],
+    t: f64,
+    v: &'a [f64],
+}
+
+/// `/wrench`: the commanded generalized force and the arm's reaction on the base (N, N m,
+/// base axes; joint efforts), and whether a limit clipped the command.
+#[derive(Serialize)]
+struct WrenchMessage<'a> {
+    arm_reaction_force_b: &'a [f64],
+    arm_reaction_torque_b: &'a [f64],
+    base_force_b: &'a [f64],
+    base_torque_b: &'a [f64],
+    joint_torques: &'a [f64],
+    saturated: bool,
+}
+
+/// `/errors`: the tracking errors of the step (m, rad; frames in the names).
+#[derive(Serialize)]
+struct ErrorsMessage<'a> {
+    base_attitude_error_b: &'a [f64],
+    base_position_error_t: &'a [f64],
+    end_effector_to_grasp_m: f64,
+    joint_error: f64,
+}
 
 /// Logs one sample: frames, markers (grasp point, end-effector trail, wrench arrows) and
 /// numeric topics.
@@ -36,27 +67,23 @@ fn log_sample(log: &mut McapLog, s: &StepSample) -> Result<(), McapLogError> {
         arm_reaction_B: Some(wrench(&s.arm_reaction_b)),
     };
     log.log_markers(s.t, &markers)?;
-    log.log_json("/state", s.t, &json!({ "t": s.t, "mode": s.mode, "q": s.q, "v": s.v }))?;
-    log.log_json(
-        "/wrench",
-        s.t,
-        &json!({
-            "base_force_b": &c.tau[..3], "base_torque_b": &c.tau[3..6], "joint_torques": &c.tau[6..nv],
-            "arm_reaction_force_b": &s.arm_reaction_b[..3], "arm_reaction_torque_b": &s.arm_reaction_b[3..],
-            "saturated": c.saturated,
-        }),
-    )?;
-    let grasp_error = (s.grasp_point_t - s.end_effector_t).norm();
-    log.log_json(
-        "/errors",
-        s.t,
-        &json!({
-            "end_effector_to_grasp_m": grasp_error,
-            "base_position_error_t": c.base_position_error_t.as_slice(),
-            "base_attitude_error_b": c.base_attitude_error_b.as_slice(),
-            "joint_error": c.joint_error,
-        }),
-    )
+    log.log_json("/state", s.t, &StateMessage { mode: s.mode, q: s.q, t: s.t, v: s.v })?;
+    let wrench = WrenchMessage {
+        arm_reaction_force_b: &s.arm_reaction_b[..3],
+        arm_reaction_torque_b: &s.arm_reaction_b[3..],
+        base_force_b: &c.tau[..3],
+        base_torque_b: &c.tau[3..6],
+        joint_torques: &c.tau[6..nv],
+        saturated: c.saturated,
+    };
+    log.log_json("/wrench", s.t, &wrench)?;
+    let errors = ErrorsMessage {
+        base_attitude_error_b: c.base_attitude_error_b.as_slice(),
+        base_position_error_t: c.base_position_error_t.as_slice(),
+        end_effector_to_grasp_m: (s.grasp_point_t - s.end_effector_t).norm(),
+        joint_error: c.joint_error,
+    };
+    log.log_json("/errors", s.t, &errors)
 }
 
 /// Wall-clock time between two flushes of the log to disk (what a killed run may lose).
