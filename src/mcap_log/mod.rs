@@ -36,6 +36,7 @@
 
 pub mod epoch;
 pub mod foxglove;
+mod json;
 pub mod markers;
 pub mod provenance;
 pub mod scene;
@@ -382,7 +383,7 @@ impl McapLog {
         let Some(channel) = self.json.get_mut(topic) else {
             return Err(McapLogError::Invalid(format!("topic `{topic}` has no channel")));
         };
-        write(&mut self.writer, &mut self.buf, channel, ns, value)
+        write_with(&mut self.writer, &mut self.buf, channel, ns, |out| serde_json::to_writer(out, value))
     }
 
     /// Writes the markers of one step at time `t` (s): on [`MARKERS_TOPIC`] the grasp point
@@ -511,17 +512,28 @@ fn add_channel(w: &mut Writer, topic: &str, name: &str, schema: &serde_json::Val
     Ok(Channel { id, sequence: 0 })
 }
 
-/// Serialises `message` into `buf` (cleared first, its capacity kept from one message to the
-/// next) and writes it on `channel` at log time `ns`.
-fn write<T: Serialize>(
+/// Writes the Foxglove `message` ([`json::WriteJson`]) on `channel` at log time `ns`.
+fn write<T: json::WriteJson>(
     w: &mut Option<Writer>,
     buf: &mut Vec<u8>,
     channel: &mut Channel,
     ns: u64,
     message: &T,
 ) -> Result<(), McapLogError> {
+    write_with(w, buf, channel, ns, |out| message.write_json(out))
+}
+
+/// Writes on `channel` at log time `ns` the message that `fill` serialises into `buf` (cleared
+/// first, its capacity kept from one message to the next).
+fn write_with(
+    w: &mut Option<Writer>,
+    buf: &mut Vec<u8>,
+    channel: &mut Channel,
+    ns: u64,
+    fill: impl FnOnce(&mut Vec<u8>) -> Result<(), serde_json::Error>,
+) -> Result<(), McapLogError> {
     buf.clear();
-    serde_json::to_writer(&mut *buf, message)?;
+    fill(buf)?;
     let header = mcap::records::MessageHeader {
         channel_id: channel.id,
         sequence: channel.sequence,
