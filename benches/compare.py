@@ -26,7 +26,7 @@ import json
 import sys
 from pathlib import Path
 
-MODELS = ["ur5", "panda"]
+MODELS = ["ur5", "panda", "servicer"]
 # Algorithm -> maximum accepted cfsr/Pinocchio time ratio.
 TARGETS = {"aba": 0.3, "crba": 0.5, "rnea": 0.35}
 CHAIN_LENGTHS = range(1, 31)
@@ -38,6 +38,9 @@ SUITES = ("dynamics", "simulation", "mission")
 # real-time factor targeted for the run with its MCAP log.
 MISSION_DURATION_S = 150.0
 MISSION_TARGET_REAL_TIME = 1000.0
+# Maximum accepted cfsr/Pinocchio time ratio of one `Robot.forward_dynamics` call against
+# `pin.aba` from Python (tests/python/bench_forward_dynamics.py reads it from here).
+PYTHON_PER_CALL_TARGET = 0.35
 MISSING = "—"
 
 
@@ -169,7 +172,7 @@ def print_mission(cfsr_results: dict[str, float]) -> None:
         else:
             met = factor is not None and factor >= target
             factor_cell = MISSING if factor is None else f"{factor:.0f}× ({'met' if met else 'not met'})"
-            target_cell = f"≥ {target:.0f}×"
+            target_cell = f"≥ {target:.0f}× (≤ {MISSION_DURATION_S / target * 1e3:.0f} ms)"
         print(f"| {bench_id} | {time_cell} | {factor_cell} | {target_cell} |")
 
 

@@ -11,7 +11,11 @@
 #
 # Environment: BENCH_SUITES   suites to run, space-separated (default "dynamics simulation mission
 #                             python wasm");
-#              BENCH_TARGET_DIR  cargo target dir of the native build (default target/native).
+#              BENCH_TARGET_DIR  cargo target dir of the native build (default target/native);
+#              BENCH_CRITERION_ARGS  extra arguments of the criterion executables, e.g.
+#                             "--warm-up-time 0.1 --measurement-time 0.2" for a quick check
+#                             (criterion's command line overrides the benches' own settings);
+#              BENCH_PAGE     page to write (default docs/benchmarks.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 suites="${BENCH_SUITES:-dynamics simulation mission python wasm}"
@@ -45,7 +49,8 @@ for suite in $rust_suites; do
   # $CARGO_TARGET_DIR/criterion.
   exe="$(build_cfsr_bench "$suite")"
   "${reference[$suite]}"
-  CARGO_TARGET_DIR="$target_dir" "$exe" --bench
+  # shellcheck disable=SC2086  # BENCH_CRITERION_ARGS is a list of words
+  CARGO_TARGET_DIR="$target_dir" "$exe" --bench ${BENCH_CRITERION_ARGS:-}
 done
 .venv/bin/python benches/compare.py --criterion "$target_dir/criterion" --suites "$rust_suites" > target/bench-table.md
 for suite in $suites; do
@@ -56,7 +61,7 @@ for suite in $suites; do
       (cd crates/cfsr-py && ../../.venv/bin/maturin build --release --locked --quiet --out "$wheels")
       .venv/bin/pip install --quiet --force-reinstall --no-deps "$wheels"/*.whl
       rm -rf "$wheels"
-      { echo; echo "Python (\`Robot.forward_dynamics\` against \`pin.aba\`; target ≤ 0.35× per call):"; echo
+      { echo; echo "Python (\`Robot.forward_dynamics\` against \`pin.aba\`):"; echo
         .venv/bin/python tests/python/bench_forward_dynamics.py; } >> target/bench-table.md ;;
     wasm)
       { echo; echo "WebAssembly (Node) against native, ABA per call:"; echo; tests/wasm/bench.sh; } >> target/bench-table.md ;;
@@ -64,4 +69,4 @@ for suite in $suites; do
 done
 cat target/bench-table.md
 command="benches/run_all.sh"; [[ -n "${BENCH_SUITES:-}" ]] && command="BENCH_SUITES=\"$suites\" $command"
-.venv/bin/python benches/write_page.py target/bench-table.md "$command"
+.venv/bin/python benches/write_page.py target/bench-table.md "$command" --out "${BENCH_PAGE:-docs/benchmarks.md}"

@@ -5,8 +5,10 @@ both libraries load the same URDF on a free-flyer base with zero gravity. States
 beforehand (numpy seed), then:
 
 * per call: ``robot.forward_dynamics(q, v, tau)`` vs ``pin.aba(model, data, q, v, tau)``,
-  each call timed alone with ``time.perf_counter_ns`` over many calls cycling through the
-  precomputed states; the median is reported (includes all Python-call overhead);
+  both called directly on prebuilt argument tuples, each call timed alone with
+  ``time.perf_counter_ns`` over many calls cycling through the precomputed states, the two
+  libraries taking turns in blocks; the median is reported (includes all Python-call
+  overhead) with the target ratio (benches/compare.py);
 * batch: ``robot.forward_dynamics_batch`` over N = 10000 states vs a Python loop of
   ``robot.forward_dynamics`` and of ``pin.aba`` over the same states (median of repeats).
 
@@ -31,6 +33,9 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO_ROOT / "tests" / "fixtures"))
 from gen_pinocchio import example_robot_data_dir, load_model, random_configuration  # noqa: E402
 
+sys.path.insert(0, str(REPO_ROOT / "benches"))
+from compare import PYTHON_PER_CALL_TARGET  # noqa: E402
+
 # Range drawn for a one-coordinate joint without finite limits (gen_pinocchio.py refuses those).
 UNLIMITED_RANGE = (-np.pi, np.pi)
 
@@ -52,20 +57,27 @@ def random_states(model, n, rng):
     return qs, rng.normal(size=(n, model.nv)), rng.normal(size=(n, model.nv))
 
 
-def per_call_ns(fn, qs, vs, ts, calls):
-    """Median wall time (ns) of one call, each call timed alone."""
-    n = len(qs)
-    rows = [(qs[k], vs[k], ts[k]) for k in range(n)]  # precomputed row views
-    for q, v, t in rows[: min(n, 200)]:  # warm-up
-        fn(q, v, t)
-    samples = []
+def per_call_ns(cases, calls, rounds=10):
+    """Median wall time (ns) of one call ``fn(*args[k])`` for each ``(fn, args)`` in ``cases``,
+    each call timed alone.
+
+    Both libraries are called the same way (their function on a prebuilt argument tuple, no
+    Python wrapper in between), and they take turns in ``rounds`` blocks of calls, so that
+    a change in machine load affects both alike."""
+    samples = [[] for _ in cases]
     clock = time.perf_counter_ns
-    for k in range(calls):
-        q, v, t = rows[k % n]
-        t0 = clock()
-        fn(q, v, t)
-        samples.append(clock() - t0)
-    return statistics.median(samples)
+    for fn, args in cases:
+        for a in args[:200]:  # warm-up
+            fn(*a)
+    for r in range(rounds):
+        for (fn, args), out in zip(cases, samples):
+            n = len(args)
+            for k in range(r * calls // rounds, (r + 1) * calls // rounds):
+                a = args[k % n]
+                t0 = clock()
+                fn(*a)
+                out.append(clock() - t0)
+    return [statistics.median(s) for s in samples]
 
 
 def timed(fn, repeats):
@@ -98,8 +110,10 @@ def main():
             got = robot.forward_dynamics(qs[k], vs[k], ts[k])
             assert np.max(np.abs(got - ref)) <= 1e-9 * max(1.0, np.max(np.abs(ref))), name
 
-        cfsr_ns = per_call_ns(robot.forward_dynamics, qs, vs, ts, args.calls)
-        pin_ns = per_call_ns(lambda q, v, t: pin.aba(model, data, q, v, t), qs, vs, ts, args.calls)
+        rows = [(qs[k], vs[k], ts[k]) for k in range(len(qs))]  # precomputed row views
+        cfsr_ns, pin_ns = per_call_ns(
+            [(robot.forward_dynamics, rows), (pin.aba, [(model, data, *row) for row in rows])], args.calls
+        )
         per_call_rows.append((name, robot.nv, cfsr_ns, pin_ns))
 
         n = args.batch
@@ -124,10 +138,11 @@ def main():
     print(f"cfsr {cfsr.__version__}, pinocchio {pin.__version__}, numpy {np.__version__}, "
           f"Python {platform.python_version()}, {platform.machine()}, {cores} logical cores\n")
     print("Per call, median of %d calls (Python call overhead included):\n" % args.calls)
-    print("| robot | nv | cfsr `forward_dynamics` (µs) | Pinocchio `pin.aba` (µs) | cfsr / Pinocchio |")
-    print("|---|---:|---:|---:|---:|")
+    print("| robot | nv | cfsr `forward_dynamics` (µs) | Pinocchio `pin.aba` (µs) | cfsr / Pinocchio | target |")
+    print("|---|---:|---:|---:|---:|---:|")
     for name, nv, c, p in per_call_rows:
-        print(f"| {name} | {nv} | {c / 1e3:.2f} | {p / 1e3:.2f} | {c / p:.2f}× |")
+        verdict = "met" if c / p <= PYTHON_PER_CALL_TARGET else "not met"
+        print(f"| {name} | {nv} | {c / 1e3:.2f} | {p / 1e3:.2f} | {c / p:.2f}× ({verdict}) | ≤ {PYTHON_PER_CALL_TARGET}× |")
     print(f"\nBatch of N states, median of {args.repeats} runs:\n")
     print("| robot | N | `forward_dynamics_batch` (ms) | cfsr Python loop (ms) | pin.aba Python loop (ms) "
           "| batch throughput (states/s) | batch speed-up vs cfsr loop |")

@@ -34,7 +34,7 @@ for urdf in "" tests/fixtures/urdf/ur5_robot.urdf tests/fixtures/urdf/panda.urdf
   nv=$(echo "$n" | sed -E 's/.*"nv": ?([0-9]+).*/\1/')
   printf "%s" "$rows" | awk -v name="$name" -v nv="$nv" '
     { for (i = 1; i <= 4; i++) if (NR == 1 || $i < best[i]) best[i] = $i }
-    function cell(t) { r = t / best[1]; return sprintf("%.0f | %.2f× %s", t, r, (r <= 2 ? "✓" : "✗")) }
+    function cell(t) { r = t / best[1]; return sprintf("%.0f | %.2f× (%s)", t, r, (r <= 2 ? "met" : "not met")) }
     END { printf "| %s | %d | %.0f | %s | %s | %s | ≤ 2× |\n", name, nv, best[1], cell(best[2]), cell(best[3]), cell(best[4]) }'
 done
 echo "(node $(node --version); native: cargo --release without target-cpu=native, as the wasm)"
