@@ -3,7 +3,7 @@
 
 Usage: python benches/profile.py [--cfsr target/release/cfsr] [--out docs/performance.md]
 
-Runs `cfsr run --quiet` on the built-in scenario (MCAP log on) three times for the wall time,
+Runs `cfsr run --quiet` on the built-in scenario (MCAP log on) five times for the wall time,
 then once under `valgrind --tool=callgrind`, whose instruction counts are deterministic (immune
 to other load on the machine). The page lists, for the phases of a mission step and the
 hottest functions, the instructions per step (inclusive and self) and the share of the run;
@@ -16,6 +16,7 @@ import datetime
 import os
 import platform
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -30,7 +31,7 @@ STEPS = 7500
 PHASES = [
     ("whole run (`run_observed`)", r"::run_observed$"),
     ("RK4 step (`MissionRun::advance`: 4 stages)", r"MissionRun::advance$"),
-    ("controller at the 5 evaluations (`Controller::compute`)", r"Controller::compute$"),
+    ("controller at the 5 evaluations (`Controller::compute_sharing`)", r"Controller::compute(_sharing)?$"),
     ("hybrid dynamics (RNEA + CRBA + solve)", r"hybrid::hybrid_dynamics$"),
     ("ABA of the simulator", r"dynamics::aba::aba$"),
     ("orbital environment forces", r"Environment as cfsr_core::integrate::ForceProvider>::forces$"),
@@ -40,6 +41,7 @@ PHASES = [
     ("step evaluation (`MissionRun::evaluate`: controller, reaction, metrics)", r"MissionRun::evaluate$"),
     ("MCAP log (`Logger::sample`)", r"Logger as cfsr::mission::flight::RunObserver>::sample$"),
     ("JSON number formatting (log)", r"write_to_zmij_buffer$"),
+    ("log chunk compression (zstd, on a worker thread: outside the run's total)", r"ZSTDMT_compressionJob$"),
 ]
 
 LINE = re.compile(r"^\s*([\d,]+)\s+\(\s*[\d.]+%\)\s+(?:\S*?:)?(.+?)\s+\[[^\]]*\]\s*$")
@@ -61,14 +63,18 @@ def annotate(out: Path, inclusive: bool) -> list[tuple[int, str]]:
     return rows
 
 
-def wall_time(cfsr: Path, log: Path) -> float:
-    """Best of three wall times (s) of `cfsr run --quiet` of the built-in scenario."""
-    best = float("inf")
-    for _ in range(3):
+def wall_time(cfsr: Path, log: Path) -> tuple[float, float]:
+    """Best of five wall times and of five CPU times (user + system, all threads), in s, of
+    `cfsr run --quiet` of the built-in scenario."""
+    best, best_cpu = float("inf"), float("inf")
+    for _ in range(5):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         subprocess.run([str(cfsr), "run", "--quiet", "--mcap", str(log)], check=True, stdout=subprocess.DEVNULL)
         best = min(best, time.perf_counter() - start)
-    return best
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        best_cpu = min(best_cpu, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return best, best_cpu
 
 
 def short(name: str) -> str:
@@ -76,7 +82,7 @@ def short(name: str) -> str:
     return name.replace("|", "\\|")[:110]
 
 
-def page(cfsr: Path, wall_s: float, inclusive: list, exclusive: list) -> str:
+def page(cfsr: Path, wall_s: float, cpu_s: float, inclusive: list, exclusive: list) -> str:
     """The Markdown page."""
     total = max(n for n, _ in inclusive)
     run = next(n for n, f in inclusive if re.search(PHASES[0][1], f))
@@ -109,7 +115,8 @@ environment, MCAP log on). The benchmark tables against Pinocchio and MuJoCo are
 |---|---|
 | command | `python benches/profile.py` (binary `{cfsr.relative_to(ROOT) if cfsr.is_relative_to(ROOT) else cfsr}`) |
 | machine | {cpu}, {os.cpu_count()} logical cores |
-| wall time of the run | {wall_s:.3f} s (best of 3): {per_step_us:.1f} µs per step, {150.0 / wall_s:.0f}× real time |
+| wall time of the run | {wall_s:.3f} s (best of 5): {per_step_us:.1f} µs per step, {150.0 / wall_s:.0f}× real time |
+| CPU time of the run | {cpu_s:.3f} s (best of 5, user + system, every thread) |
 | instructions | {total:,} in all, {run / STEPS:,.0f} per step |
 | date | {date} |
 
@@ -132,19 +139,33 @@ in the phases above.
 
 ## Where the remaining time goes
 
-- **Repeated passes per RK4 stage.** At each of the five evaluations of a step the controller
-  runs the forward kinematics, the orbital forces on every body, the whole-body IK and the
-  hybrid dynamics (an RNEA and a CRBA sharing one pass over the joint placements); the
-  simulator then repeats the forward kinematics and the forces for its ABA at the same state.
-  The rows "forward kinematics", "orbital environment forces" and "joint placements" above are
-  the cost of that repetition; handing the controller's kinematics and forces to the
-  simulator's stage would remove about half of them.
-- **The MCAP log.** Formatting the logged numbers as JSON text and copying the messages into
-  the chunks is the "MCAP log" row: a binary message encoding would remove most of it.
-- **The generic algorithms.** The RNEA, ABA and CRBA work on general 6-D motion subspaces in
-  base coordinates; the subspaces and joint twists are specialised by joint kind, but not yet
-  by axis (a joint about z touching two columns only), which is where Pinocchio's
-  compile-time joint types gain (benchmarks.md).
+- **One forward pass and one force evaluation per RK4 stage.** At each stage the controller
+  evaluates the forward kinematics and the orbital forces on every body for its feed-forward
+  and hands them to the simulator's ABA at the same state (`Controller::compute_sharing`,
+  `integrate::rk4_step_sharing`, `Simulator::step_sharing`); the step evaluation reuses the
+  controller's forces for the arm's reaction and reads the end effector from the pass it has.
+  A step runs 7 forward kinematics passes and 5 force evaluations (12 and 10 before), with
+  bit-identical results.
+- **What a stage still computes.** The controller's hybrid dynamics (an RNEA and a CRBA and
+  the solve), its whole-body IK with the end-effector Jacobian, and the simulator's ABA are
+  the rows "hybrid dynamics", "whole-body IK" and "ABA of the simulator": most of the run.
+  Each of these algorithms computes its own joint placements from `q` ("joint placements":
+  the sines and cosines and the 3×3 products of every joint, four to five times per stage);
+  sharing them needs the algorithms to accept the placements of a forward pass.
+- **The step evaluation** repeats the controller at the step's state for the metrics and the
+  log. The first RK4 stage is at the same configuration but at the simulator's clock (a sum
+  of `dt`, not `k dt`) and on a re-normalised quaternion, so reusing its output would change
+  results in the last bits: not done.
+- **The MCAP log.** The per-step Foxglove messages write their JSON text straight into one
+  reused buffer (keys as literal bytes, numbers through serde_json's shortest round-trip
+  formatter, so the bytes are serde_json's), and the numeric topics are typed structs. What
+  remains is mostly formatting the numbers ("JSON number formatting") and copying the
+  messages into the chunk; the zstd compression of the chunks runs on a worker thread (its
+  row is outside the run's total). A binary message encoding would remove most of both, but
+  changes the log's schemas.
+- **The orbital environment** propagates the target orbit (Kepler's equation) at each of the
+  five force evaluations of a step, three of them at distinct times; caching the state per
+  time would need interior mutability in the `Copy`, shareable `Environment`: not done.
 
 ## Allocations
 
@@ -178,7 +199,7 @@ def main() -> int:
         return 1
     with tempfile.TemporaryDirectory() as tmp:
         log = Path(tmp) / "run.mcap"
-        wall_s = wall_time(args.cfsr, log)
+        wall_s, cpu_s = wall_time(args.cfsr, log)
         out = Path(tmp) / "callgrind.out"
         subprocess.run(
             ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", str(args.cfsr), "run", "--quiet",
@@ -187,7 +208,7 @@ def main() -> int:
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-        text = page(args.cfsr.resolve(), wall_s, annotate(out, True), annotate(out, False))
+        text = page(args.cfsr.resolve(), wall_s, cpu_s, annotate(out, True), annotate(out, False))
     args.out.write_text(text)
     print(f"wrote {args.out}")
     return 0
