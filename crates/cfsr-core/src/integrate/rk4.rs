@@ -138,7 +138,7 @@ mod tests {
         let arm: [f64; MAX_JOINTS] = core::array::from_fn(|k| 0.05 * k as f64);
         let (q, v, arm) = (&q[..nq], &v[..nv], &arm[..n]);
         let (t, h) = (2.0, 0.05);
-        let mut step = |share: Option<bool>| {
+        let step = |share: Option<bool>| {
             let (mut data, mut control_data) = (Data::new(), Data::new());
             let (mut q_next, mut v_next) = ([0.0; MAX_NQ], [0.0; MAX_NV]);
             let (qn, vn) = (&mut q_next[..nq], &mut v_next[..nv]);
