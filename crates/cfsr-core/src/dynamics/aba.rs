@@ -33,29 +33,33 @@ pub fn aba<'d>(
     let bodies = model.bodies();
     let joints = model.joints();
 
-    // Pass 1: velocities, velocity-product accelerations, rigid-body bias forces.
+    // Pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
+    // (the base's inertia is already in base coordinates).
     let nub = base_twist(v);
     let v0 = base.act_inv_motion(&root.velocity) + nub;
     data.aba_v[0] = v0;
     data.aba_c[0] = v0.cross_motion(&nub);
-    for (k, joint) in joints.iter().enumerate() {
+    let inertia0 = &bodies[0].inertia;
+    data.articulated[0] = inertia0.to_articulated();
+    data.articulated_bias[0] = v0.cross_force(&inertia0.mul_motion(&v0));
+    for ((k, joint), body) in joints.iter().enumerate().zip(bodies.iter().skip(1)) {
         let i = k + 1;
-        let s = subspace_in(joint, &data.base_relative[i]);
+        let x = &data.base_relative[i];
+        let s = subspace_in(joint, x);
         let vj = s * v.get(6 + k).copied().unwrap_or(0.0);
         let vi = data.aba_v[model.parent(i)] + vj;
         data.aba_s[i] = s;
         data.aba_v[i] = vi;
         data.aba_c[i] = vi.cross_motion(&vj);
-    }
-    for (i, body) in bodies.iter().enumerate() {
-        let vi = data.aba_v[i];
-        let inertia = body.inertia.act(&data.base_relative[i]);
+        let inertia = body.inertia.act(x);
         data.articulated[i] = inertia.to_articulated();
-        let mut p = vi.cross_force(&inertia.mul_motion(&vi));
-        if let Some(f) = fext {
-            p -= data.base_relative[i].act_force(&f.forces[i]);
+        data.articulated_bias[i] = vi.cross_force(&inertia.mul_motion(&vi));
+    }
+    if let Some(f) = fext {
+        let forces = data.articulated_bias.iter_mut().zip(&f.forces).zip(&data.base_relative);
+        for ((p, fi), x) in forces.take(model.n_bodies()) {
+            *p -= x.act_force(fi);
         }
-        data.articulated_bias[i] = p;
     }
 
     // Pass 2: articulated inertias and bias forces, leaves to base.

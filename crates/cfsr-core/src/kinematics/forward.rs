@@ -39,7 +39,14 @@ pub(crate) fn update_base_relative_placements(model: &Model, data: &mut Data, q:
 pub(crate) fn compose_base_relative(model: &Model, data: &mut Data) {
     data.base_relative[0] = Se3::identity();
     for k in 0..model.n_joints() {
-        data.base_relative[k + 1] = data.base_relative[model.parent(k + 1)] * data.joint_placements[k + 1];
+        // A child of the base is placed relative to it as its joint places it (no product by
+        // the identity).
+        let parent = model.parent(k + 1);
+        data.base_relative[k + 1] = if parent == 0 {
+            data.joint_placements[k + 1]
+        } else {
+            data.base_relative[parent] * data.joint_placements[k + 1]
+        };
     }
 }
 

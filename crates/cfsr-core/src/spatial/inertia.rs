@@ -1,7 +1,7 @@
 use core::ops::{Add, AddAssign};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use super::{skew, Force, Motion, Se3};
+use super::{skew, Force, Motion, Se3, Symmetric3};
 
 /// Spatial inertia of a rigid body about the origin of the frame its components are taken in
 /// (docs/model.md#spatial-algebra): `I_sp = [[I_O, [h]×], [[h]×ᵀ, m E3]]` with `h = m c` (kg m) and `I_O` the
@@ -97,11 +97,10 @@ impl SpatialInertia {
 
     /// The same inertia as a general articulated inertia.
     pub fn to_articulated(&self) -> ArticulatedInertia {
-        let hx = skew(&self.first_moment);
         ArticulatedInertia {
-            angular: self.inertia_origin,
-            coupling: hx,
-            linear: Matrix3::from_diagonal_element(self.mass),
+            angular: Symmetric3::from_lower(&self.inertia_origin),
+            coupling: skew(&self.first_moment),
+            linear: Symmetric3::from_diagonal_element(self.mass),
         }
     }
 }
@@ -128,20 +127,21 @@ impl AddAssign for SpatialInertia {
 }
 
 /// A symmetric 6×6 articulated-body inertia in blocks, `[[angular, coupling], [couplingᵀ,
-/// linear]]` (Featherstone order), used by the ABA (docs/model.md#aba).
+/// linear]]` (Featherstone order), used by the ABA (docs/model.md#aba); the symmetric diagonal
+/// blocks are stored as their lower triangles.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArticulatedInertia {
     /// Angular–angular block (kg m²).
-    pub angular: Matrix3<f64>,
+    pub angular: Symmetric3,
     /// Angular–linear block (kg m).
     pub coupling: Matrix3<f64>,
     /// Linear–linear block (kg).
-    pub linear: Matrix3<f64>,
+    pub linear: Symmetric3,
 }
 
 impl Default for ArticulatedInertia {
     fn default() -> Self {
-        Self { angular: Matrix3::zeros(), coupling: Matrix3::zeros(), linear: Matrix3::zeros() }
+        Self { angular: Symmetric3::default(), coupling: Matrix3::zeros(), linear: Symmetric3::default() }
     }
 }
 
@@ -150,8 +150,8 @@ impl ArticulatedInertia {
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
         Force {
-            angular: self.angular * m.angular + self.coupling * m.linear,
-            linear: self.coupling.tr_mul(&m.angular) + self.linear * m.linear,
+            angular: self.angular.mul_vec(&m.angular) + self.coupling * m.linear,
+            linear: self.coupling.tr_mul(&m.angular) + self.linear.mul_vec(&m.linear),
         }
     }
 
@@ -160,21 +160,22 @@ impl ArticulatedInertia {
     pub fn sub_rank_one(&mut self, u: &Force, inv_d: f64) {
         let ua = u.angular * inv_d;
         let ul = u.linear * inv_d;
-        self.angular -= ua * u.angular.transpose();
+        self.angular.sub_outer(&ua, &u.angular);
         self.coupling -= ua * u.linear.transpose();
-        self.linear -= ul * u.linear.transpose();
+        self.linear.sub_outer(&ul, &u.linear);
     }
 
     /// The motion `a` with `I_A a = f` (Cholesky of the 6×6 matrix, unrolled on fixed arrays:
     /// the ABA's base solve, docs/model.md#aba); `None` unless `I_A` is positive definite.
     pub fn solve(&self, f: &Force) -> Option<Motion> {
+        // The lower triangle only (all the factorisation reads).
         let mut m = [[0.0; 6]; 6];
-        for r in 0..3 {
-            for c in 0..3 {
-                m[r][c] = self.angular[(r, c)];
-                m[r + 3][c] = self.coupling[(c, r)];
-                m[r + 3][c + 3] = self.linear[(r, c)];
-            }
+        let (angular, linear) = (&self.angular.0, &self.linear.0);
+        for (r, offset) in [(0, 0), (1, 1), (2, 3)] {
+            m[r][..=r].copy_from_slice(&angular[offset..=offset + r]);
+            m[r + 3][3..=r + 3].copy_from_slice(&linear[offset..=offset + r]);
+            let coupling_column = self.coupling.column(r);
+            m[r + 3][..3].copy_from_slice(&[coupling_column[0], coupling_column[1], coupling_column[2]]);
         }
         let mut x = [f.angular.x, f.angular.y, f.angular.z, f.linear.x, f.linear.y, f.linear.z];
         cholesky_solve6(&mut m, &mut x)?;
@@ -184,10 +185,10 @@ impl ArticulatedInertia {
     /// The full 6×6 matrix, Featherstone order `[angular; linear]`.
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.angular);
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.angular.to_matrix());
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.coupling);
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&self.coupling.transpose());
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.linear);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.linear.to_matrix());
         m
     }
 }
@@ -204,25 +205,43 @@ impl AddAssign for ArticulatedInertia {
 /// Solves `m x = b` in place (`b` becomes `x`) for a symmetric positive-definite `m`, reading
 /// its lower triangle, which becomes the Cholesky factor `L` (`m = L Lᵀ`). `None` when a
 /// pivot is not positive and finite.
+// Index loops with fixed bounds unroll completely here; the iterator form of the same sums
+// costs about 300 more instructions per solve (callgrind).
+#[allow(clippy::needless_range_loop)]
 fn cholesky_solve6(m: &mut [[f64; 6]; 6], b: &mut [f64; 6]) -> Option<()> {
-    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    // Each sum accumulates from zero in index order and is then subtracted.
     for j in 0..6 {
-        let row_j = m[j];
-        let d = row_j[j] - dot(&row_j[..j], &row_j[..j]);
+        let mut sum = 0.0;
+        for k in 0..j {
+            sum += m[j][k] * m[j][k];
+        }
+        let d = m[j][j] - sum;
         if !(d > 0.0 && d.is_finite()) {
             return None;
         }
         let ljj = crate::math::sqrt(d);
         m[j][j] = ljj;
-        for row in m.iter_mut().skip(j + 1) {
-            row[j] = (row[j] - dot(&row[..j], &row_j[..j])) / ljj;
+        for r in j + 1..6 {
+            let mut sum = 0.0;
+            for k in 0..j {
+                sum += m[r][k] * m[j][k];
+            }
+            m[r][j] = (m[r][j] - sum) / ljj;
         }
     }
     for i in 0..6 {
-        b[i] = (b[i] - dot(&m[i][..i], &b[..i])) / m[i][i];
+        let mut sum = 0.0;
+        for k in 0..i {
+            sum += m[i][k] * b[k];
+        }
+        b[i] = (b[i] - sum) / m[i][i];
     }
     for i in (0..6).rev() {
-        b[i] = (b[i] - (i + 1..6).map(|k| m[k][i] * b[k]).sum::<f64>()) / m[i][i];
+        let mut sum = 0.0;
+        for k in i + 1..6 {
+            sum += m[k][i] * b[k];
+        }
+        b[i] = (b[i] - sum) / m[i][i];
     }
     Some(())
 }

@@ -10,6 +10,7 @@ mod motion;
 mod quaternion;
 mod se3;
 mod skew;
+mod symmetric;
 
 pub use force::Force;
 pub use inertia::{ArticulatedInertia, SpatialInertia};
@@ -17,3 +18,4 @@ pub use motion::Motion;
 pub use quaternion::unit_quaternion_xyzw;
 pub use se3::Se3;
 pub use skew::skew;
+pub use symmetric::Symmetric3;
