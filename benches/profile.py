@@ -144,8 +144,8 @@ in the phases above.
   and hands them to the simulator's ABA at the same state (`Controller::compute_sharing`,
   `integrate::rk4_step_sharing`, `Simulator::step_sharing`); the step evaluation reuses the
   controller's forces for the arm's reaction and reads the end effector from the pass it has.
-  A step runs 7 forward kinematics passes and 5 force evaluations (12 and 10 before), with
-  bit-identical results.
+  A step runs 7 forward kinematics passes and 5 force evaluations, with the same results
+  bit for bit as evaluating them in each stage.
 - **What a stage still computes.** The controller's hybrid dynamics (an RNEA and a CRBA and
   the solve), its whole-body IK with the end-effector Jacobian, and the simulator's ABA are
   the rows "hybrid dynamics", "whole-body IK" and "ABA of the simulator": most of the run.
