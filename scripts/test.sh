@@ -66,7 +66,7 @@ CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/campaign
 
 step "Python package: one wheel (maturin, abi3) into .venv and a clean venv without Rust (import cfsr, cfsr script, python -m cfsr, SIGINT), mypy.stubtest; pytest against Pinocchio"
 tests/packaging/check_wheel.sh
-.venv/bin/python -m pytest -q tests/python
+.venv/bin/python -m pytest -q -o faulthandler_timeout=300 tests/python   # a test stuck for 5 min prints every thread's stack
 
 step "campaigns from Python: cfsr campaign, cfsr.campaign.run on threads and on a two-process Dask LocalCluster give the same rows; a SIGKILLed worker loses no run (docs/campaigns.md#python-and-dask)"
 CFSR_BIN="$PWD/target/release/cfsr" CFSR_EXAMPLE_OUT="$PWD/target/campaign-example" .venv/bin/python -m pytest -q tests/campaign_py
