@@ -12,10 +12,12 @@
 
 use cfsr_core::Error;
 use numpy::ndarray::{Array2, Array3};
+use numpy::npyffi::NPY_TYPES;
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2, PyArrayMethods};
 use numpy::{PyArrayDescrMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyKeyError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use std::ffi::c_int;
 
 /// Converts a core error: an unknown name is a `KeyError`, everything else (lengths,
 /// non-finite entries, non-unit quaternions, singular inertias) a `ValueError`.
@@ -75,6 +77,24 @@ fn real_array<'py>(ob: &Bound<'py, PyAny>, what: &str) -> PyResult<Bound<'py, Py
     Ok(array)
 }
 
+/// `ob` as a 1-D float64 array when it is one in native byte order, checked on the array's
+/// own type descriptor (no descriptor is looked up or compared, as `cast::<PyArray1<f64>>`
+/// does: a fifth of the argument cost of a forward-dynamics call); `None` for anything else.
+#[inline]
+fn native_f64_vector<'a, 'py>(ob: &'a Bound<'py, PyAny>) -> Option<&'a Bound<'py, PyArray1<f64>>> {
+    let arr = ob.cast::<PyUntypedArray>().ok()?;
+    if arr.ndim() != 1 {
+        return None;
+    }
+    let dtype = arr.dtype();
+    if dtype.num() != NPY_TYPES::NPY_DOUBLE as c_int || dtype.is_native_byteorder() == Some(false) {
+        return None;
+    }
+    // SAFETY: `ob` is a numpy array (checked by the cast above) with one dimension and the
+    // float64 type number in native byte order: exactly what `PyArray1<f64>` describes.
+    Some(unsafe { ob.cast_unchecked::<PyArray1<f64>>() })
+}
+
 /// Reads a 1-D float64-convertible argument of length `expected` into `buf` (no allocation)
 /// and returns the filled part. Finiteness is left to the core, which names the entry.
 #[inline]
@@ -83,7 +103,7 @@ pub fn vector<'b>(ob: &Bound<'_, PyAny>, what: &str, expected: usize, buf: &'b m
         return Err(PyValueError::new_err(format!("`{what}`: {expected} entries exceed the capacity")));
     }
     let out = &mut buf[..expected];
-    if let Ok(arr) = ob.cast::<PyArray1<f64>>() {
+    if let Some(arr) = native_f64_vector(ob) {
         let got = arr.len();
         if got != expected {
             return Err(wrong_length(what, expected, got));

@@ -5,6 +5,7 @@
 //! maps errors onto Python exceptions. No call panics across the boundary: every fallible core
 //! call returns a `Result` that becomes a `ValueError`/`KeyError`/`OSError`.
 
+mod batch;
 mod campaign;
 mod cli;
 mod convert;
@@ -26,6 +27,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use batch::{detached_rows, row_of};
 use convert::{array1, array2, array2_from_vec, array3_from_vec, core_err, matrix, vector};
 
 /// A floating-base robot (spacecraft base + tree of arms) and a workspace to evaluate it.
@@ -47,16 +49,19 @@ use convert::{array1, array2, array2_from_vec, array3_from_vec, core_err, matrix
 /// non-unit base quaternion raise ``ValueError``; an unknown frame name raises ``KeyError``.
 ///
 /// Single calls are serialised on an internal workspace (safe to share between threads);
-/// the ``*_batch`` methods release the GIL and evaluate rows in parallel on all cores.
+/// the ``*_batch`` methods release the GIL and evaluate rows in parallel on all cores (a
+/// persistent worker pool, one workspace per worker).
 #[pyclass(frozen, module = "cfsr")]
 struct Robot {
     model: Box<Model>,
     data: Mutex<Box<Data>>,
+    /// Workspaces of the batch methods' tasks.
+    workspaces: batch::Workspaces,
 }
 
 impl Robot {
     fn new(model: Model) -> Self {
-        Self { model: Box::new(model), data: Mutex::new(Box::new(Data::new())) }
+        Self { model: Box::new(model), data: Mutex::new(Box::new(Data::new())), workspaces: Default::default() }
     }
 
     /// The workspace (a panic cannot happen inside the core, but a poisoned lock is recovered
@@ -97,79 +102,6 @@ impl Robot {
 
 fn load_error(e: cfsr::urdf::UrdfError) -> PyErr {
     PyValueError::new_err(e.to_string())
-}
-
-/// Rows per worker below which a batch runs on fewer threads (thread start-up is ~10 µs).
-const MIN_ROWS_PER_THREAD: usize = 32;
-
-/// Evaluates `f(data, row, out_row)` for rows `0..n` on all cores; the first failing row (the
-/// lowest index) is reported.
-fn parallel_rows<F>(n: usize, out_cols: usize, f: F) -> Result<Vec<f64>, (usize, cfsr_core::Error)>
-where
-    F: Fn(&mut Data, usize, &mut [f64]) -> cfsr_core::Result<()> + Sync,
-{
-    let mut out = vec![0.0; n * out_cols];
-    if n == 0 {
-        return Ok(out);
-    }
-    let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
-    let threads = cores.min(n.div_ceil(MIN_ROWS_PER_THREAD)).max(1);
-    let rows_per = n.div_ceil(threads);
-    let run = |first: usize, chunk: &mut [f64]| -> Result<(), (usize, cfsr_core::Error)> {
-        let mut data = Box::new(Data::new());
-        for (k, row) in chunk.chunks_exact_mut(out_cols).enumerate() {
-            f(&mut data, first + k, row).map_err(|e| (first + k, e))?;
-        }
-        Ok(())
-    };
-    let results: Vec<Result<(), (usize, cfsr_core::Error)>> = if threads == 1 {
-        vec![run(0, &mut out)]
-    } else {
-        std::thread::scope(|s| {
-            let handles: Vec<_> = out
-                .chunks_mut(rows_per * out_cols)
-                .enumerate()
-                .map(|(t, chunk)| {
-                    let run = &run;
-                    s.spawn(move || run(t * rows_per, chunk))
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| {
-                    h.join().unwrap_or(Err((usize::MAX, cfsr_core::Error::NotPositiveDefinite { what: "worker" })))
-                })
-                .collect()
-        })
-    };
-    // Chunks are in row order, so the first error is the lowest failing row.
-    match results.into_iter().find_map(|r| r.err()) {
-        Some(e) => Err(e),
-        None => Ok(out),
-    }
-}
-
-/// Row `i` of the row-major matrix `s` with `w` columns.
-#[inline]
-fn row_of(s: &[f64], i: usize, w: usize) -> &[f64] {
-    &s[i * w..(i + 1) * w]
-}
-
-fn batch_error(what: &str, (row, e): (usize, cfsr_core::Error)) -> PyErr {
-    if row == usize::MAX {
-        return PyValueError::new_err(format!("{what}: a worker thread failed"));
-    }
-    PyValueError::new_err(format!("{what}: row {row}: {e}"))
-}
-
-/// `parallel_rows(n, out_cols, f)` with the GIL released; a failing row becomes a
-/// `ValueError` naming `method` and the row.
-fn detached_rows<F>(py: Python<'_>, method: &str, n: usize, out_cols: usize, f: F) -> PyResult<Vec<f64>>
-where
-    F: Fn(&mut Data, usize, &mut [f64]) -> cfsr_core::Result<()> + Sync,
-{
-    let f = &f;
-    py.detach(move || parallel_rows(n, out_cols, f)).map_err(|e| batch_error(method, e))
 }
 
 #[pymethods]
@@ -625,7 +557,7 @@ impl Robot {
         let n = qm.rows;
         let qs = qm.as_slice();
         let model: &Model = &self.model;
-        let out = detached_rows(py, "mass_matrix_batch", n, nv * nv, |data, i, block| {
+        let out = detached_rows(py, &self.workspaces, "mass_matrix_batch", n, nv * nv, |data, i, block| {
             let h = dynamics::crba(model, data, row_of(qs, i, nq))?;
             for (r, row) in block.chunks_exact_mut(nv).enumerate() {
                 for (c, x) in row.iter_mut().enumerate() {
@@ -761,7 +693,7 @@ impl Robot {
         let xm = matrix(x.0, x.1, Some(n), nv)?;
         let (qs, vs, xs) = (qm.as_slice(), vm.as_slice(), xm.as_slice());
         let model: &Model = &self.model;
-        let out = detached_rows(py, method, n, nv, |data, i, row| {
+        let out = detached_rows(py, &self.workspaces, method, n, nv, |data, i, row| {
             row.copy_from_slice(f(model, data, row_of(qs, i, nq), row_of(vs, i, nv), row_of(xs, i, nv))?);
             Ok(())
         })?;
