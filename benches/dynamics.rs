@@ -1,7 +1,8 @@
 //! `cargo bench --bench dynamics`: ABA, CRBA and RNEA on example-robot-data's ur5 and panda
-//! (free-flyer root, zero gravity) and an ABA chain-length sweep n = 1..30. Each iteration
-//! cycles through 1000 precomputed random states, as benches/pinocchio/bench.cpp does for
-//! Pinocchio. Compare with `python3 benches/compare.py` after `benches/pinocchio/run.sh`.
+//! and on the built-in default servicer (free-flyer root, zero gravity), and an ABA
+//! chain-length sweep n = 1..30. Each iteration cycles through 1000 precomputed random
+//! states, as benches/pinocchio/bench.cpp does for Pinocchio. Compare with
+//! `python3 benches/compare.py` after `benches/pinocchio/run.sh`.
 use std::hint::black_box;
 use std::path::Path;
 
@@ -76,8 +77,13 @@ fn chain(n: usize) -> Model {
 
 fn robots(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/urdf");
-    for (id, file) in [("ur5", "ur5_robot.urdf"), ("panda", "panda.urdf")] {
-        let model = cfsr::urdf::load_file(&dir.join(file)).unwrap();
+    let urdf = |file: &str| cfsr::urdf::load_file(&dir.join(file)).unwrap();
+    let models = [
+        ("ur5", urdf("ur5_robot.urdf")),
+        ("panda", urdf("panda.urdf")),
+        ("servicer", cfsr::core::robots::default_servicer().unwrap()),
+    ];
+    for (id, model) in models {
         let states = states(&model);
         let mut data = Box::new(Data::new());
         let root = RootMotion::INERTIAL;

@@ -2,7 +2,7 @@
 //
 // Usage: bench MODEL_DIR OUT.json
 //
-// MODEL_DIR holds ur5.bin and panda.bin written by export_models.py (URDF on a
+// MODEL_DIR holds ur5.bin, panda.bin and servicer.bin written by export_models.py (URDF on a
 // free-flyer base, zero gravity). The models are loaded with
 // Model::loadFromBinary so that this translation unit stays header-only and can
 // be built with -march=native (see run.sh).
@@ -317,7 +317,7 @@ int main(int argc, char ** argv)
   try
   {
     std::vector<std::unique_ptr<Case>> urdf_cases, chain_cases;
-    for (const std::string name : {"ur5", "panda"})
+    for (const std::string name : {"ur5", "panda", "servicer"})
     {
       Model model;
       model.loadFromBinary(model_dir + "/" + name + ".bin");

@@ -70,7 +70,11 @@ else
   echo "up to date: $binary"
 fi
 
-"$python" "$here/export_models.py" tests/fixtures/urdf "$build/models"
+# The default servicer (cfsr_core::robots::default_servicer) as URDF, written by the cfsr
+# command line (`cfsr export-urdf`; tests/urdf_loading.rs checks the round trip).
+cargo run --release --locked --quiet --bin cfsr -- export-urdf > "$build/servicer.urdf"
+"$python" "$here/export_models.py" "$build/models" ur5=tests/fixtures/urdf/ur5_robot.urdf \
+  panda=tests/fixtures/urdf/panda.urdf servicer="$build/servicer.urdf"
 
 mkdir -p target
 "$binary" "$build/models" target/pinocchio-bench.json
