@@ -13,7 +13,7 @@
 #                             python wasm");
 #              BENCH_TARGET_DIR  cargo target dir of the native build (default target/native);
 #              BENCH_CRITERION_ARGS  extra arguments of the criterion executables, e.g.
-#                             "--warm-up-time 0.1 --measurement-time 0.2" for a quick check
+#                             "--warm-up-time 0.1 --measurement-time 0.2 --noplot" for a quick check
 #                             (criterion's command line overrides the benches' own settings);
 #              BENCH_PAGE     page to write (default docs/benchmarks.md).
 set -euo pipefail

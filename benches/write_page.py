@@ -35,7 +35,7 @@ To regenerate (a C++17 `g++`, Node and `wasm-bindgen` as for the test command):
 benches/run_all.sh                          # every suite, about 20 minutes
 BENCH_SUITES="dynamics mission" benches/run_all.sh   # a subset
 # a quick check of the script, written elsewhere
-BENCH_CRITERION_ARGS="--warm-up-time 0.1 --measurement-time 0.2" BENCH_PAGE=target/benchmarks.md benches/run_all.sh
+BENCH_CRITERION_ARGS="--warm-up-time 0.1 --measurement-time 0.2 --noplot" BENCH_PAGE=target/benchmarks.md benches/run_all.sh
 ```
 
 """
