@@ -163,6 +163,26 @@ in the phases above.
   messages into the chunk; the zstd compression of the chunks runs on a worker thread (its
   row is outside the run's total). A binary message encoding would remove most of both, but
   changes the log's schemas.
+- **The generic algorithms**, per call on a 7-joint arm (callgrind, x86-64-v3 build; the
+  default servicer within 2 %):
+  - ABA about 9,300 instructions: joint placements 1,540 (sine and cosine 390, joint
+    rotations 390, base placement 280), placements relative to the base 575, body inertias
+    into base coordinates 1,225, the base's 6×6 Cholesky 740 and the three recursions about
+    5,200, of which about 2,300 are the articulated-inertia arithmetic (`I^A S`, the rank-one
+    downdate, `I^A c`, the sum into the parent: about 330 floating-point operations a joint).
+    The articulated inertias store their symmetric 3×3 blocks as lower triangles.
+  - RNEA about 5,500: joint placements 1,540 (28 %) and the two recursions about 4,000 (per
+    joint two motion transforms, two inertia products, a force cross product and a force
+    transform).
+  - CRBA about 5,350: placements 2,125 (40 %), body inertias into base coordinates 1,225
+    (23 %), the composite sums and the entries of H about 1,950.
+  - ABA and CRBA use the world-frame formulation in base coordinates; what is left per joint
+    is mostly the arithmetic it needs, and the sines and cosines come from libm so results
+    are the same on every target. Tried without gain: forming R I Rᵀ as two whole 3×3
+    products (+300 instructions a call) and a runtime z-axis case of the joint-twist cross
+    product (the test costs what it saves). The next gain is joint kinds whose axis is fixed
+    when the model is built (zero entries skipped without a runtime test), or a
+    model-specialised module generated for one robot: not built.
 - **The orbital environment** propagates the target orbit (Kepler's equation) at each of the
   five force evaluations of a step, three of them at distinct times; caching the state per
   time would need interior mutability in the `Copy`, shareable `Environment`: not done.
