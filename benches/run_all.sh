@@ -19,6 +19,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 suites="${BENCH_SUITES:-dynamics simulation mission python wasm}"
+# The load before the first suite, recorded on the page (benches/write_page.py).
+export BENCH_LOAD_START="$(cut -d" " -f1-3 /proc/loadavg 2>/dev/null || true)"
 target_dir="${BENCH_TARGET_DIR:-target/native}"
 # Builds `cargo bench --bench $1` and prints the path of its executable. Same code-generation
 # footing as the Pinocchio side (-march=native); a separate target dir keeps the portable build

@@ -64,6 +64,14 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
+def load_average() -> str:
+    """The machine's load averages at the start of the run (BENCH_LOAD_START, set by
+    benches/run_all.sh) and now: other processes distort the timings."""
+    now = " ".join(Path("/proc/loadavg").read_text().split()[:3]) if Path("/proc/loadavg").exists() else "unknown"
+    start = os.environ.get("BENCH_LOAD_START")
+    return f"{start} at the start, {now} at the end" if start else f"{now} at the end"
+
+
 def rustc_version() -> str:
     """`rustc --version`, or a note that it could not be run."""
     try:
@@ -80,6 +88,7 @@ def page(tables: str, command: str) -> str:
         f"| command | `{command}` |\n"
         f"| machine | {cpu_model()}, {os.cpu_count()} logical cores, {platform.system()} {platform.machine()} |\n"
         f"| compiler | {rustc_version()}, `-C target-cpu=native` |\n"
+        f"| load average (1, 5, 15 min) | {load_average()} |\n"
         f"| date | {date} |\n\n"
     )
     return HEADER.format(targets=targets()) + details + tables.strip() + "\n"
