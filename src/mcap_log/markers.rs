@@ -173,7 +173,7 @@ pub fn x_onto(d: &NVector3<f64>) -> Quaternion {
 }
 
 /// An arrow from the frame origin along `v`, `v / per_m` metres long; `None` when shorter
-/// than [`MIN_ARROW_M`].
+/// than `MIN_ARROW_M`.
 pub fn arrow(v: [f64; 3], per_m: f64, color: Color) -> Option<ArrowPrimitive> {
     let v = NVector3::from(v);
     let length = round_um(v.norm() / per_m);

@@ -71,7 +71,7 @@ pub fn nice_ticks(min: f64, max: f64, target: usize) -> Vec<f64> {
 }
 
 /// Decade ticks `10^k` from the decade at or below `min` to the one at or above `max`
-/// (`0 < min < max`), every n-th decade when there are more than [`MAX_DECADE_TICKS`].
+/// (`0 < min < max`), every n-th decade when there are more than `MAX_DECADE_TICKS`.
 pub fn decade_ticks(min: f64, max: f64) -> Vec<f64> {
     let first = min.log10().floor() as i32;
     let last = (max.log10().ceil() as i32).max(first + 1);
