@@ -14,7 +14,7 @@ import cfsr
 @pytest.fixture(autouse=True)
 def ctrl_c_raises_keyboard_interrupt():
     """Python's own SIGINT handler, as in a terminal session. A process started with SIGINT
-    ignored (a background job of a non-interactive shell, `nohup`) keeps it ignored and never
+    ignored (a background job of a non-interactive shell) keeps it ignored and never
     raises KeyboardInterrupt: these tests are about Ctrl-C, not about that inherited state."""
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     yield
