@@ -37,75 +37,30 @@ fn list<T: WriteJson>(out: &mut Vec<u8>, items: &[T]) -> Result<(), serde_json::
     Ok(())
 }
 
-impl WriteJson for Time {
-    /// `{"sec":…,"nsec":…}`.
-    fn write_json(&self, out: &mut Vec<u8>) -> Result<(), serde_json::Error> {
-        out.extend_from_slice(b"{\"sec\":");
-        value(out, &self.sec)?;
-        out.extend_from_slice(b",\"nsec\":");
-        value(out, &self.nsec)?;
-        out.push(b'}');
-        Ok(())
-    }
+/// `WriteJson` for a struct of numbers, written `{"first":…,"second":…}` in the field order
+/// given (the order of the struct's `Serialize`).
+macro_rules! number_object {
+    ($type:ty { $first:ident $(, $rest:ident)* }) => {
+        impl WriteJson for $type {
+            fn write_json(&self, out: &mut Vec<u8>) -> Result<(), serde_json::Error> {
+                out.extend_from_slice(concat!("{\"", stringify!($first), "\":").as_bytes());
+                value(out, &self.$first)?;
+                $(
+                    out.extend_from_slice(concat!(",\"", stringify!($rest), "\":").as_bytes());
+                    value(out, &self.$rest)?;
+                )*
+                out.push(b'}');
+                Ok(())
+            }
+        }
+    };
 }
 
-impl WriteJson for Duration {
-    /// `{"sec":…,"nsec":…}`.
-    fn write_json(&self, out: &mut Vec<u8>) -> Result<(), serde_json::Error> {
-        out.extend_from_slice(b"{\"sec\":");
-        value(out, &self.sec)?;
-        out.extend_from_slice(b",\"nsec\":");
-        value(out, &self.nsec)?;
-        out.push(b'}');
-        Ok(())
-    }
-}
-
-impl WriteJson for Vector3 {
-    /// `{"x":…,"y":…,"z":…}`.
-    fn write_json(&self, out: &mut Vec<u8>) -> Result<(), serde_json::Error> {
-        out.extend_from_slice(b"{\"x\":");
-        value(out, &self.x)?;
-        out.extend_from_slice(b",\"y\":");
-        value(out, &self.y)?;
-        out.extend_from_slice(b",\"z\":");
-        value(out, &self.z)?;
-        out.push(b'}');
-        Ok(())
-    }
-}
-
-impl WriteJson for Quaternion {
-    /// `{"x":…,"y":…,"z":…,"w":…}`.
-    fn write_json(&self, out: &mut Vec<u8>) -> Result<(), serde_json::Error> {
-        out.extend_from_slice(b"{\"x\":");
-        value(out, &self.x)?;
-        out.extend_from_slice(b",\"y\":");
-        value(out, &self.y)?;
-        out.extend_from_slice(b",\"z\":");
-        value(out, &self.z)?;
-        out.extend_from_slice(b",\"w\":");
-        value(out, &self.w)?;
-        out.push(b'}');
-        Ok(())
-    }
-}
-
-impl WriteJson for Color {
-    /// `{"r":…,"g":…,"b":…,"a":…}`.
-    fn write_json(&self, out: &mut Vec<u8>) -> Result<(), serde_json::Error> {
-        out.extend_from_slice(b"{\"r\":");
-        value(out, &self.r)?;
-        out.extend_from_slice(b",\"g\":");
-        value(out, &self.g)?;
-        out.extend_from_slice(b",\"b\":");
-        value(out, &self.b)?;
-        out.extend_from_slice(b",\"a\":");
-        value(out, &self.a)?;
-        out.push(b'}');
-        Ok(())
-    }
-}
+number_object!(Time { sec, nsec });
+number_object!(Duration { sec, nsec });
+number_object!(Vector3 { x, y, z });
+number_object!(Quaternion { x, y, z, w });
+number_object!(Color { r, g, b, a });
 
 impl WriteJson for Pose {
     /// `{"position":…,"orientation":…}`.
