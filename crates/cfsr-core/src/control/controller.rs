@@ -5,12 +5,12 @@
 use nalgebra::Vector3;
 
 use super::{
-    ik::{resolved_rates, IkColumns, IkWeights},
+    ik::{resolved_rates_from_placements, IkColumns, IkWeights},
     min_jerk, BaseReference, BaseTrajectory, JointTrajectory, Pose, TumblingTarget,
 };
 use crate::{
-    config::{base_placement, base_rotation, check_vector},
-    dynamics::{hybrid_dynamics, ExternalForces, RootMotion},
+    config::{base_rotation, check_vector},
+    dynamics::{hybrid_dynamics_from_joint_placements, ExternalForces, RootMotion},
     integrate::{ForceProvider, StageForces},
     kinematics::forward_kinematics,
     Data, Error, JointKind, Model, Result, MAX_NV,
@@ -240,7 +240,9 @@ impl Controller {
             None => RootMotion::INERTIAL,
         };
         let (root, fext) = (&forces.root, &forces.fext);
-        let base = base_placement(model, q)?;
+        // One placement pass for the whole evaluation: the IK and the hybrid dynamics below
+        // read the forward kinematics of `q` left in `data` (the force provider only reads it).
+        let base = data.placements[0];
         let r = base.rotation;
         let q_tb = base_rotation(q)?;
         let (v_b, w_b) = (Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]));
@@ -318,10 +320,9 @@ impl Controller {
                     }
                 }
                 let mut v_des = [0.0; MAX_NV];
-                let error = resolved_rates(
+                let error = resolved_rates_from_placements(
                     model,
                     data,
-                    q,
                     task.frame,
                     &x_d,
                     &x_d_dot,
@@ -347,7 +348,16 @@ impl Controller {
             }
         }
 
-        hybrid_dynamics(model, data, q, v, &prescribed[..nv], &accel[..nv], &tau[..nv], root, Some(fext))?;
+        hybrid_dynamics_from_joint_placements(
+            model,
+            data,
+            v,
+            &prescribed[..nv],
+            &accel[..nv],
+            &tau[..nv],
+            root,
+            Some(fext),
+        )?;
         out.tau[..nv].copy_from_slice(&data.tau.as_slice()[..nv]);
         if self.base_reference(t).is_none() {
             out.tau[..6].fill(0.0);

@@ -4,8 +4,8 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::{
-    dynamics::generalized_jacobian,
-    kinematics::{frame_jacobian, ReferenceFrame},
+    dynamics::generalized_jacobian_from_placements,
+    kinematics::{forward_kinematics, frame_jacobian_from_placements, ReferenceFrame},
     Data, Error, Model, Result, MAX_NV,
 };
 
@@ -60,22 +60,61 @@ pub fn resolved_rates(
     secondary: &[f64],
     out: &mut [f64],
 ) -> Result<Vector3<f64>> {
+    check_lengths(model, secondary, out)?;
+    forward_kinematics(model, data, q)?;
+    resolved_rates_from_placements(
+        model,
+        data,
+        frame,
+        target_t,
+        target_velocity_t,
+        gain,
+        columns,
+        weights,
+        secondary,
+        out,
+    )
+}
+
+/// Checks that `secondary` and `out` have nv entries.
+fn check_lengths(model: &Model, secondary: &[f64], out: &[f64]) -> Result<()> {
     let nv = model.nv();
-    for (what, x) in [("secondary", secondary), ("v_des", &*out)] {
+    for (what, x) in [("secondary", secondary), ("v_des", out)] {
         if x.len() != nv {
             return Err(Error::WrongLength { what, expected: nv, got: x.len() });
         }
     }
+    Ok(())
+}
+
+/// The velocities of [`resolved_rates`] from the forward kinematics already in `data` for the
+/// configuration (`data.joint_placements`, `placements`, `frame_placements`): the controller's
+/// algorithms share one placement pass.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn resolved_rates_from_placements(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    target_t: &Vector3<f64>,
+    target_velocity_t: &Vector3<f64>,
+    gain: f64,
+    columns: IkColumns,
+    weights: &IkWeights,
+    secondary: &[f64],
+    out: &mut [f64],
+) -> Result<Vector3<f64>> {
+    let nv = model.nv();
+    check_lengths(model, secondary, out)?;
     let mut jac = [[0.0; MAX_NV]; 3];
     if columns == IkColumns::JointsFreeFloating {
-        let j_star = generalized_jacobian(model, data, q, frame)?;
+        let j_star = generalized_jacobian_from_placements(model, data, frame)?;
         for (r, row) in jac.iter_mut().enumerate() {
             for k in 0..model.n_joints() {
                 row[6 + k] = j_star[(r, k)];
             }
         }
     } else {
-        let j = frame_jacobian(model, data, q, frame, ReferenceFrame::Aligned)?;
+        let j = frame_jacobian_from_placements(model, data, frame, ReferenceFrame::Aligned)?;
         let first = if columns == IkColumns::BaseAndJoints { 0 } else { 6 };
         for (r, row) in jac.iter_mut().enumerate() {
             for (k, x) in row.iter_mut().enumerate().take(nv).skip(first) {

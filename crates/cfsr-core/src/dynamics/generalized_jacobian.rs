@@ -1,8 +1,8 @@
 use nalgebra::{Matrix6, SMatrix};
 
 use crate::{
-    dynamics::crba,
-    kinematics::{frame_jacobian, ReferenceFrame},
+    dynamics::crba::crba_from_base_relative,
+    kinematics::{compose_base_relative, forward_kinematics, frame_jacobian_from_placements, ReferenceFrame},
     Data, Error, Model, Result, MAX_JOINTS,
 };
 
@@ -15,8 +15,20 @@ pub type GeneralizedJacobian = SMatrix<f64, 6, MAX_JOINTS>;
 /// momentum is zero (`[H_bb H_bm] v = 0`) and no orbit terms act. Also leaves the CRBA and the
 /// frame Jacobian in `data`.
 pub fn generalized_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: usize) -> Result<GeneralizedJacobian> {
-    crba(model, data, q)?;
-    frame_jacobian(model, data, q, frame, ReferenceFrame::Aligned)?;
+    forward_kinematics(model, data, q)?;
+    generalized_jacobian_from_placements(model, data, frame)
+}
+
+/// The generalized Jacobian of [`generalized_jacobian`] from the forward kinematics already in
+/// `data` for the configuration (`data.joint_placements`, `placements`, `frame_placements`).
+pub(crate) fn generalized_jacobian_from_placements(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+) -> Result<GeneralizedJacobian> {
+    compose_base_relative(model, data);
+    crba_from_base_relative(model, data);
+    frame_jacobian_from_placements(model, data, frame, ReferenceFrame::Aligned)?;
     let n = model.n_joints();
     let h_bb: Matrix6<f64> = data.mass_matrix.fixed_view::<6, 6>(0, 0).into_owned();
     let chol = h_bb.cholesky().ok_or(Error::NotPositiveDefinite { what: "base block H_bb of the mass matrix" })?;

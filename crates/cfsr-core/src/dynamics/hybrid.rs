@@ -1,7 +1,7 @@
 use crate::{
     config::check_vector,
-    dynamics::{crba::crba_from_base_relative, rnea, ExternalForces, RootMotion},
-    kinematics::compose_base_relative,
+    dynamics::{crba::crba_from_base_relative, rnea::rnea_from_joint_placements, ExternalForces, RootMotion},
+    kinematics::{compose_base_relative, update_joint_placements},
     Data, Error, Model, Result, MAX_NV,
 };
 
@@ -26,18 +26,60 @@ pub fn hybrid_dynamics(
     root: &RootMotion,
     fext: Option<&ExternalForces>,
 ) -> Result<()> {
+    check_hybrid_arguments(model, prescribed, accel, tau)?;
+    update_joint_placements(model, data, q)?;
+    hybrid_from_joint_placements(model, data, v, prescribed, accel, tau, root, fext)
+}
+
+/// The hybrid dynamics of [`hybrid_dynamics`] from the `data.joint_placements` of a
+/// configuration already validated and placed (a forward kinematics pass on the same model
+/// and `q`): the controller's algorithms share one placement pass.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hybrid_dynamics_from_joint_placements(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    prescribed: &[bool],
+    accel: &[f64],
+    tau: &[f64],
+    root: &RootMotion,
+    fext: Option<&ExternalForces>,
+) -> Result<()> {
+    check_hybrid_arguments(model, prescribed, accel, tau)?;
+    hybrid_from_joint_placements(model, data, v, prescribed, accel, tau, root, fext)
+}
+
+/// Checks the lengths of the hybrid-dynamics inputs (nv each).
+fn check_hybrid_arguments(model: &Model, prescribed: &[bool], accel: &[f64], tau: &[f64]) -> Result<()> {
     let nv = model.nv();
     check_vector("accel", accel, nv)?;
     check_vector("tau", tau, nv)?;
     if prescribed.len() != nv {
         return Err(Error::WrongLength { what: "prescribed", expected: nv, got: prescribed.len() });
     }
+    Ok(())
+}
+
+/// The RNEA bias, the CRBA and the solve of [`hybrid_dynamics`] on checked inputs, from the
+/// joint placements in `data`.
+#[allow(clippy::too_many_arguments)]
+fn hybrid_from_joint_placements(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    prescribed: &[bool],
+    accel: &[f64],
+    tau: &[f64],
+    root: &RootMotion,
+    fext: Option<&ExternalForces>,
+) -> Result<()> {
+    let nv = model.nv();
     let zero = [0.0; MAX_NV];
     let mut b = [0.0; MAX_NV];
-    for (bk, &x) in b.iter_mut().zip(rnea(model, data, q, v, &zero[..nv], root, fext)?) {
+    for (bk, &x) in b.iter_mut().zip(rnea_from_joint_placements(model, data, v, Some(&zero[..nv]), root, fext)?) {
         *bk = x;
     }
-    // The RNEA validated q and left its joint placements: the CRBA reuses them.
+    // The CRBA reuses the RNEA's joint placements.
     compose_base_relative(model, data);
     crba_from_base_relative(model, data);
     let (h, m) = (&data.mass_matrix, &mut data.hybrid_factor);

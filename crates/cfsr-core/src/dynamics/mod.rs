@@ -21,8 +21,10 @@ pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use energy::{kinetic_energy, momentum};
 pub use external::{ExternalForces, RootMotion};
+pub(crate) use generalized_jacobian::generalized_jacobian_from_placements;
 pub use generalized_jacobian::{generalized_jacobian, GeneralizedJacobian};
 pub use hybrid::hybrid_dynamics;
+pub(crate) use hybrid::hybrid_dynamics_from_joint_placements;
 pub use reaction::arm_reaction_on_base;
 pub use rnea::{bias_forces, rnea};
 

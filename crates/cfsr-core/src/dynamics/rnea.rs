@@ -20,7 +20,8 @@ pub fn rnea<'d>(
     fext: Option<&ExternalForces>,
 ) -> Result<&'d [f64]> {
     check_vector("a", a, model.nv())?;
-    rnea_impl(model, data, q, v, Some(a), root, fext)
+    update_joint_placements(model, data, q)?;
+    rnea_from_joint_placements(model, data, v, Some(a), root, fext)
 }
 
 /// Bias forces `b(q, v) = rnea(q, v, 0)` (docs/model.md#equations-of-motion): Coriolis and centrifugal terms of
@@ -32,19 +33,23 @@ pub fn bias_forces<'d>(
     v: &[f64],
     root: &RootMotion,
 ) -> Result<&'d [f64]> {
-    rnea_impl(model, data, q, v, None, root, None)
+    update_joint_placements(model, data, q)?;
+    rnea_from_joint_placements(model, data, v, None, root, None)
 }
 
-fn rnea_impl<'d>(
+/// The RNEA of [`rnea`] (acceleration `a`) or of [`bias_forces`] (`None`) from the
+/// `data.joint_placements` of a configuration already validated and placed (by
+/// `update_joint_placements` or a forward kinematics pass on the same model): algorithms run
+/// back to back on one `q` share that pass.
+pub(crate) fn rnea_from_joint_placements<'d>(
     model: &Model,
     data: &'d mut Data,
-    q: &[f64],
     v: &[f64],
     a: Option<&[f64]>,
     root: &RootMotion,
     fext: Option<&ExternalForces>,
 ) -> Result<&'d [f64]> {
-    let base = update_joint_placements(model, data, q)?;
+    let base = data.joint_placements[0];
     check_vector("v", v, model.nv())?;
     root.check()?;
     if let Some(f) = fext {

@@ -20,6 +20,13 @@ pub enum ReferenceFrame {
 /// origin): the base columns `X_{T←B} e_k` and each joint's `X_{T←i} S_i`.
 pub fn compute_jacobian_columns(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     forward_kinematics(model, data, q)?;
+    jacobian_columns_from_placements(model, data);
+    Ok(())
+}
+
+/// The columns of [`compute_jacobian_columns`] from the `data.placements` of a forward
+/// kinematics pass already run for the configuration.
+fn jacobian_columns_from_placements(model: &Model, data: &mut Data) {
     let base = data.placements[0];
     for k in 0..3 {
         let axis = base.rotation.column(k).into_owned();
@@ -29,7 +36,6 @@ pub fn compute_jacobian_columns(model: &Model, data: &mut Data, q: &[f64]) -> Re
     for (k, joint) in model.joints().iter().enumerate() {
         data.jacobian_columns[6 + k] = subspace_in(joint, &data.placements[k + 1]);
     }
-    Ok(())
 }
 
 /// Jacobian of a point rigidly attached to `body` whose placement (axes and origin) is
@@ -74,8 +80,22 @@ pub fn frame_jacobian<'d>(
     frame: usize,
     rf: ReferenceFrame,
 ) -> Result<&'d Matrix6xNv> {
+    model.frames().get(frame).ok_or(Error::UnknownFrame { index: frame })?;
+    forward_kinematics(model, data, q)?;
+    frame_jacobian_from_placements(model, data, frame, rf)
+}
+
+/// The Jacobian of [`frame_jacobian`] from the forward kinematics already in `data` for the
+/// configuration (`data.placements` and `data.frame_placements`): algorithms run back to back
+/// on one `q` share that pass.
+pub(crate) fn frame_jacobian_from_placements<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    frame: usize,
+    rf: ReferenceFrame,
+) -> Result<&'d Matrix6xNv> {
     let f = *model.frames().get(frame).ok_or(Error::UnknownFrame { index: frame })?;
-    compute_jacobian_columns(model, data, q)?;
+    jacobian_columns_from_placements(model, data);
     let placement = data.frame_placements[frame];
     let mut jac = data.jacobian;
     point_jacobian(model, data, f.body, &placement, rf, &mut jac);

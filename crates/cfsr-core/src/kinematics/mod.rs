@@ -18,4 +18,5 @@ pub use frame::{frame_acceleration_drift, frame_velocity};
 pub use jacobian::{body_com_jacobian, compute_jacobian_columns, frame_jacobian, ReferenceFrame};
 
 pub(crate) use forward::{base_twist, compose_base_relative, update_base_relative_placements, update_joint_placements};
+pub(crate) use jacobian::frame_jacobian_from_placements;
 pub(crate) use subspace::{cross_joint_motion, subspace_in};
