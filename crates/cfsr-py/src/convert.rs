@@ -95,6 +95,23 @@ fn native_f64_vector<'a, 'py>(ob: &'a Bound<'py, PyAny>) -> Option<&'a Bound<'py
     Some(unsafe { ob.cast_unchecked::<PyArray1<f64>>() })
 }
 
+/// The entries of `ob`, read in place, when it is an aligned, contiguous 1-D float64 array in
+/// native byte order with `expected` entries; `None` for anything else (take `vector`). Only
+/// fields of the array object are read: no Python code runs and nothing is raised.
+///
+/// # Safety
+///
+/// No Python code may run while the slice lives (Python code could write to the array), and
+/// the caller must hold the interpreter (a GIL build, abi3), as every caller here does.
+#[inline]
+pub unsafe fn contiguous_vector<'a>(ob: &'a Bound<'_, PyAny>, expected: usize) -> Option<&'a [f64]> {
+    let arr = native_f64_vector(ob)?;
+    // SAFETY: rust-numpy's dynamic borrow tracking is skipped (see `vector`); the caller runs
+    // no Python code while the slice lives, and this crate never writes to a caller's array.
+    let s = unsafe { arr.as_slice() }.ok()?;
+    (s.len() == expected).then_some(s)
+}
+
 /// Reads a 1-D float64-convertible argument of length `expected` into `buf` (no allocation)
 /// and returns the filled part. Finiteness is left to the core, which names the entry.
 #[inline]

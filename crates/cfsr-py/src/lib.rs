@@ -28,7 +28,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use batch::{detached_rows, row_of};
-use convert::{array1, array2, array2_from_vec, array3_from_vec, core_err, matrix, vector};
+use convert::{array1, array2, array2_from_vec, array3_from_vec, contiguous_vector, core_err, matrix, vector};
 
 /// A floating-base robot (spacecraft base + tree of arms) and a workspace to evaluate it.
 ///
@@ -658,6 +658,20 @@ impl Robot {
             Option<&ExternalForces>,
         ) -> cfsr_core::Result<&'d [f64]>,
     {
+        // Fast path, no external forces and three contiguous float64 arrays of the right
+        // lengths: the core reads the caller's buffers in place (no copy, no buffer cleared).
+        if f_ext.is_none_or(|ob| ob.is_none()) {
+            // SAFETY: no Python code runs while the slices live: only the core runs, on `self`'s
+            // own workspace (locked); the result is copied out of that workspace afterwards.
+            let fast = unsafe {
+                (contiguous_vector(q, self.nq()), contiguous_vector(v, self.nv()), contiguous_vector(x.0, self.nv()))
+            };
+            if let (Some(q), Some(v), Some(x)) = fast {
+                let mut data = self.data();
+                let out = f(&self.model, &mut data, q, v, x, None).map_err(core_err)?;
+                return Ok(array1(py, out));
+            }
+        }
         let mut q_buf = [0.0; MAX_NQ];
         let q = vector(q, "q", self.nq(), &mut q_buf)?;
         let mut v_buf = [0.0; MAX_NV];
