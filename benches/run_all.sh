@@ -5,8 +5,9 @@
 #   dynamics    Pinocchio C++ harness, then `cargo bench --bench dynamics` (aba/crba/rnea, chain sweep)
 #   simulation  MuJoCo mj_step RK4 harness, then `cargo bench --bench simulation` (rk4_step/ur5_env)
 #   mission     `cargo bench --bench mission` (one mission step, the built-in run without and with its log)
-#   python      builds and installs the crates/cfsr-py wheel into .venv, then tests/python/bench_forward_dynamics.py
-#               (Robot.forward_dynamics against pin.aba, per call and batched)
+#   python      tests/python/bench_forward_dynamics.py (Robot.forward_dynamics against pin.aba, per call
+#               and batched) on the crates/cfsr-py wheel, built and installed into .venv first
+#               (also for simulation, whose MuJoCo model export reads it)
 #   wasm        tests/wasm/bench.sh (ABA in Node's WebAssembly against native)
 #
 # Environment: BENCH_SUITES   suites to run, space-separated (default "dynamics simulation mission
@@ -45,6 +46,16 @@ for suite in $suites; do
     exit 1
   fi
 done
+# The current sources as a release wheel in .venv (maturin, as tests/packaging/check_wheel.sh):
+# the python suite times it, and the MuJoCo harness (simulation) exports its model and states
+# through it, so it is installed before the first suite.
+case " $suites " in
+  *" python "* | *" simulation "*)
+    wheels="$(mktemp -d)"
+    (cd crates/cfsr-py && ../../.venv/bin/maturin build --release --locked --quiet --out "$wheels")
+    .venv/bin/pip install --quiet --force-reinstall --no-deps "$wheels"/*.whl
+    rm -rf "$wheels" ;;
+esac
 for suite in $rust_suites; do
   # Build first and then run that executable (what `cargo bench` does) so that the reference and
   # cfsr timings run back to back, with no rebuild in between. Criterion writes under
@@ -58,11 +69,6 @@ done
 for suite in $suites; do
   case "$suite" in
     python)
-      # The current sources as a release wheel (maturin, as tests/packaging/check_wheel.sh).
-      wheels="$(mktemp -d)"
-      (cd crates/cfsr-py && ../../.venv/bin/maturin build --release --locked --quiet --out "$wheels")
-      .venv/bin/pip install --quiet --force-reinstall --no-deps "$wheels"/*.whl
-      rm -rf "$wheels"
       { echo; echo "Python (\`Robot.forward_dynamics\` against \`pin.aba\`):"; echo
         .venv/bin/python tests/python/bench_forward_dynamics.py; } >> target/bench-table.md ;;
     wasm)
