@@ -1,8 +1,8 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{
-    differential_gravity, differential_gravity_linear, gravity_gradient_torque, j2_acceleration, Drag, SolarRadiation,
-    TargetOrbit, TargetState,
+    gravity::RelativeGravityField, gravity_gradient_torque, j2_acceleration, Drag, SolarRadiation, TargetOrbit,
+    TargetState,
 };
 use crate::{
     dynamics::{kinetic_energy, ExternalForces, RootMotion},
@@ -141,6 +141,8 @@ struct Context {
     mu: f64,
     /// `R_t` in T components: `[r, 0, 0]`.
     r_t_t: Vector3<f64>,
+    /// The differential-gravity field about `R_t` (T components); `None` when it is off.
+    relative_gravity: Option<RelativeGravityField>,
     /// `C_TI`.
     eci_to_lvlh: Matrix3<f64>,
     /// J2 acceleration of the target, ECI.
@@ -306,6 +308,7 @@ impl Environment {
         let mut ctx = Context {
             mu: self.orbit.mu(),
             r_t_t: Vector3::new(target.radius, 0.0, 0.0),
+            relative_gravity: None,
             eci_to_lvlh,
             a_j2_target_eci: if self.j2 { j2_acceleration(&target.position_eci) } else { Vector3::zeros() },
             a_drag_target_t: Vector3::zeros(),
@@ -315,6 +318,11 @@ impl Environment {
             drag_point_t: Vector3::zeros(),
             srp_point_t: Vector3::zeros(),
             target,
+        };
+        ctx.relative_gravity = match self.relative_gravity {
+            RelativeGravity::Off => None,
+            RelativeGravity::Linear => Some(RelativeGravityField::linear(ctx.mu, &ctx.r_t_t)),
+            RelativeGravity::Nonlinear => Some(RelativeGravityField::nonlinear(ctx.mu, &ctx.r_t_t)),
         };
         let target = &ctx.target;
         if let Some(drag) = &self.drag {
@@ -342,7 +350,8 @@ impl Environment {
         Ok(ctx)
     }
 
-    /// Every model's force (N) at body `i`'s CoM `com` (m, T components) and moment (N m) about it, T components.
+    /// Hands `add` each active model's force (N) at body `i`'s CoM `com` (m, T components) and
+    /// moment (N m) about it, T components, in [`Disturbance`] index order.
     fn body_wrenches(
         &self,
         ctx: &Context,
@@ -350,29 +359,27 @@ impl Environment {
         data: &Data,
         i: usize,
         com: &Vector3<f64>,
-    ) -> [(Vector3<f64>, Vector3<f64>); 5] {
+        mut add: impl FnMut(Disturbance, Vector3<f64>, Vector3<f64>),
+    ) {
         let zero = Vector3::zeros();
         let body = &model.bodies()[i];
         let placement = &data.placements[i];
         let com = *com;
         let m = body.mass();
-        let mut w = [(zero, zero); 5];
-        w[Disturbance::RelativeGravity as usize].0 = match self.relative_gravity {
-            RelativeGravity::Off => zero,
-            RelativeGravity::Linear => differential_gravity_linear(ctx.mu, &ctx.r_t_t, &com) * m,
-            RelativeGravity::Nonlinear => differential_gravity(ctx.mu, &ctx.r_t_t, &com) * m,
-        };
+        if let Some(field) = &ctx.relative_gravity {
+            add(Disturbance::RelativeGravity, field.at(&com) * m, zero);
+        }
         if self.gravity_gradient {
             // In body axes, r × (R I Rᵀ r) = R (r_b × (I r_b)) with r_b = Rᵀ r: no 3×3 sandwich
             // (equal to rounding, ~1e-16 relative).
             let at = if self.relative_gravity == RelativeGravity::Linear { ctx.r_t_t } else { ctx.r_t_t + com };
             let at_b = placement.rotation.tr_mul(&at);
-            w[Disturbance::GravityGradient as usize].1 =
-                placement.rotation * gravity_gradient_torque(ctx.mu, &at_b, &body.inertia_com());
+            let torque = placement.rotation * gravity_gradient_torque(ctx.mu, &at_b, &body.inertia_com());
+            add(Disturbance::GravityGradient, zero, torque);
         }
         if self.j2 {
             let r_eci = ctx.target.position_eci + ctx.target.lvlh_to_eci * com;
-            w[Disturbance::J2 as usize].0 = ctx.eci_to_lvlh * (j2_acceleration(&r_eci) - ctx.a_j2_target_eci) * m;
+            add(Disturbance::J2, ctx.eci_to_lvlh * (j2_acceleration(&r_eci) - ctx.a_j2_target_eci) * m, zero);
         }
         let on_base = |force: &Vector3<f64>, point: &Vector3<f64>| {
             if i == 0 {
@@ -383,13 +390,12 @@ impl Environment {
         };
         if self.drag.is_some() {
             let (f, tau) = on_base(&ctx.drag_force_t, &ctx.drag_point_t);
-            w[Disturbance::Drag as usize] = (f - ctx.a_drag_target_t * m, tau);
+            add(Disturbance::Drag, f - ctx.a_drag_target_t * m, tau);
         }
         if self.srp.is_some() {
             let (f, tau) = on_base(&ctx.srp_force_t, &ctx.srp_point_t);
-            w[Disturbance::SolarRadiation as usize] = (f - ctx.a_srp_target_t * m, tau);
+            add(Disturbance::SolarRadiation, f - ctx.a_srp_target_t * m, tau);
         }
-        w
     }
 
     /// Each model's resultant wrench on the robot (force, and moment about the system CoM; T
@@ -408,10 +414,10 @@ impl Environment {
         for (i, body) in model.bodies().iter().enumerate() {
             let com = data.placements[i].act_point(&body.com());
             let arm = com - system_com;
-            for (k, (f, tau)) in self.body_wrenches(&ctx, model, data, i, &com).iter().enumerate() {
-                out.force_t[k] += f;
-                out.torque_about_com_t[k] += tau + arm.cross(f);
-            }
+            self.body_wrenches(&ctx, model, data, i, &com, |k, f, tau| {
+                out.force_t[k as usize] += f;
+                out.torque_about_com_t[k as usize] += tau + arm.cross(&f);
+            });
         }
         Ok(out)
     }
@@ -454,10 +460,10 @@ impl ForceProvider for Environment {
         for (i, body) in model.bodies().iter().enumerate() {
             let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
             let com = data.placements[i].act_point(&body.com());
-            for (f, tau) in self.body_wrenches(&ctx, model, data, i, &com) {
+            self.body_wrenches(&ctx, model, data, i, &com, |_, f, tau| {
                 force += f;
                 torque += tau;
-            }
+            });
             fext.add_in_reference_frame(model, data, i, &com, &force, &torque)?;
         }
         Ok(RootMotion::rotating(ctx.target.omega, ctx.target.omega_dot))

@@ -41,6 +41,11 @@ pub struct TargetOrbit {
     mu: f64,
     mean_anomaly_epoch: f64,
     mean_motion: f64,
+    /// Semi-minor axis b = a √(1 − e²) (m).
+    semi_minor_axis: f64,
+    /// Perifocal → ECI rotation `R_z(Ω) R_x(i) R_z(ω)`, made once (three sines and cosines
+    /// and two 3×3 products less per [`TargetOrbit::state`]).
+    perifocal_to_eci: Matrix3<f64>,
 }
 
 /// The target's state at one time, and its Hill LVLH frame T (docs/model.md#frames, docs/model.md#lvlh-rate).
@@ -105,6 +110,10 @@ impl TargetOrbit {
             mu,
             mean_anomaly_epoch: ecc_anomaly - e * libm::sin(ecc_anomaly),
             mean_motion: crate::math::sqrt(mu / (a * a * a)),
+            semi_minor_axis: a * crate::math::sqrt(1.0 - e * e),
+            perifocal_to_eci: rot_z(elements.raan)
+                * rot_x(elements.inclination)
+                * rot_z(elements.argument_of_periapsis),
         })
     }
 
@@ -179,21 +188,24 @@ impl TargetOrbit {
         let el = &self.elements;
         let (a, e) = (el.semi_major_axis, el.eccentricity);
         let m = self.mean_anomaly_epoch + self.mean_motion * t;
+        // A circular orbit has E = M: Newton's first step is exactly zero there.
         let mut big_e = if e < 0.8 { m } else { core::f64::consts::PI };
-        for _ in 0..50 {
-            let step = (big_e - e * libm::sin(big_e) - m) / (1.0 - e * libm::cos(big_e));
-            big_e -= step;
-            if step.abs() < 1e-15 {
-                break;
+        if e != 0.0 {
+            for _ in 0..50 {
+                let step = (big_e - e * libm::sin(big_e) - m) / (1.0 - e * libm::cos(big_e));
+                big_e -= step;
+                if step.abs() < 1e-15 {
+                    break;
+                }
             }
         }
         let (se, ce) = libm::sincos(big_e);
-        let b = a * crate::math::sqrt(1.0 - e * e);
+        let b = self.semi_minor_axis;
         let radius = a * (1.0 - e * ce);
         let edot = self.mean_motion / (1.0 - e * ce);
         let pos_pf = Vector3::new(a * (ce - e), b * se, 0.0);
         let vel_pf = Vector3::new(-a * se * edot, b * ce * edot, 0.0);
-        let rot = rot_z(el.raan) * rot_x(el.inclination) * rot_z(el.argument_of_periapsis);
+        let rot = &self.perifocal_to_eci;
         let position_eci = rot * pos_pf;
         let acceleration_eci = position_eci * (-self.mu / (radius * radius * radius));
         TargetState::from_inertial(
