@@ -28,9 +28,12 @@ figures are medians. Compare ratios within one run: shared machines are noisy. W
 
 {targets}
 
-To regenerate (a C++17 `g++`, Node and `wasm-bindgen` as for the test command):
+To regenerate, on a machine set up as for the test command (`./scripts/test.sh` installs the
+C++17 `g++`, Node, `wasm-bindgen` and the Rust targets; the script builds and installs the
+current `cfsr` wheel into `.venv` itself):
 
 ```sh
+test -x .venv/bin/python || python3 -m venv .venv   # the test command's venv
 .venv/bin/pip install -r tests/requirements.txt -r benches/requirements.txt
 benches/run_all.sh                          # every suite, about 20 minutes
 BENCH_SUITES="dynamics mission" benches/run_all.sh   # a subset
