@@ -1,7 +1,8 @@
 use super::{ForceProvider, StageForces};
 use crate::{
-    dynamics::{aba, ExternalForces, RootMotion},
+    dynamics::{aba, RootMotion},
     kinematics::forward_kinematics,
+    spatial::Force,
     Data, Model, Result, MAX_NV,
 };
 
@@ -28,7 +29,8 @@ where
         Some(env) => {
             if !shared {
                 forward_kinematics(model, data, q)?;
-                forces.fext = ExternalForces::zero();
+                // Only the model's bodies: the ABA ignores the entries past them.
+                forces.fext.forces.iter_mut().take(model.n_bodies()).for_each(|f| *f = Force::zero());
                 forces.root = env.forces(model, data, t, v, &mut forces.fext)?;
             }
             aba(model, data, q, v, &tau[..model.nv()], &forces.root, Some(&forces.fext))
