@@ -42,10 +42,12 @@ pub fn aba<'d>(
     let inertia0 = &bodies[0].inertia;
     data.articulated[0] = inertia0.to_articulated();
     data.articulated_bias[0] = v0.cross_force(&inertia0.mul_motion(&v0));
-    for ((k, joint), body) in joints.iter().enumerate().zip(bodies.iter().skip(1)) {
+    for ((k, (joint, &direction)), body) in
+        joints.iter().zip(model.axis_directions()).enumerate().zip(bodies.iter().skip(1))
+    {
         let i = k + 1;
         let x = &data.base_relative[i];
-        let s = subspace_in(joint, x);
+        let s = subspace_in(joint, direction, x);
         let vj = s * v.get(6 + k).copied().unwrap_or(0.0);
         let vi = data.aba_v[model.parent(i)] + vj;
         data.aba_s[i] = s;

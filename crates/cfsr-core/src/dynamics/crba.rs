@@ -31,8 +31,8 @@ pub(crate) fn crba_from_base_relative(model: &Model, data: &mut Data) {
         *composite = b.inertia.act(x);
     }
     let joints = model.joints();
-    for (k, joint) in joints.iter().enumerate() {
-        data.base_columns[6 + k] = subspace_in(joint, &data.base_relative[k + 1]);
+    for (k, (joint, &direction)) in joints.iter().zip(model.axis_directions()).enumerate() {
+        data.base_columns[6 + k] = subspace_in(joint, direction, &data.base_relative[k + 1]);
     }
     for k in (0..joints.len()).rev() {
         let child = data.composite_inertias[k + 1];

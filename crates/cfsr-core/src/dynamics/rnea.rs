@@ -1,7 +1,7 @@
 use crate::{
     config::check_vector,
     dynamics::{write_public6, ExternalForces, RootMotion},
-    kinematics::{base_twist, cross_joint_motion, update_joint_placements},
+    kinematics::{base_twist, cross_joint_motion, joint_motion, project_force, update_joint_placements},
     Data, Model, Result,
 };
 
@@ -66,15 +66,16 @@ pub(crate) fn rnea_from_joint_placements<'d>(
     data.accelerations[0] = a0;
     let inertia0 = &bodies[0].inertia;
     data.forces[0] = inertia0.mul_motion(&a0) + v0.cross_force(&inertia0.mul_motion(&v0));
-    for ((k, joint), body) in model.joints().iter().enumerate().zip(bodies.iter().skip(1)) {
+    let joints = model.joints().iter().zip(model.axis_directions());
+    for ((k, (joint, &direction)), body) in joints.enumerate().zip(bodies.iter().skip(1)) {
         let i = k + 1;
         let x = &data.joint_placements[i];
         let (parent, rate) = (model.parent(i), v.get(6 + k).copied().unwrap_or(0.0));
-        let vj = joint.motion(rate);
+        let vj = joint_motion(joint, direction, rate);
         let vi = x.act_inv_motion(&data.velocities[parent]) + vj;
-        let mut ai = x.act_inv_motion(&data.accelerations[parent]) + cross_joint_motion(joint, &vi, rate);
+        let mut ai = x.act_inv_motion(&data.accelerations[parent]) + cross_joint_motion(joint, direction, &vi, rate);
         if let Some(a) = a {
-            ai += joint.motion(a.get(6 + k).copied().unwrap_or(0.0));
+            ai += joint_motion(joint, direction, a.get(6 + k).copied().unwrap_or(0.0));
         }
         let inertia = &body.inertia;
         data.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
@@ -86,11 +87,11 @@ pub(crate) fn rnea_from_joint_placements<'d>(
             data.forces[i] -= f.forces[i];
         }
     }
-    for (k, joint) in model.joints().iter().enumerate().rev() {
+    for (k, (joint, &direction)) in model.joints().iter().zip(model.axis_directions()).enumerate().rev() {
         let i = k + 1;
         // Always present (k < n_joints < MAX_BODIES): the `get` states it to the optimiser.
         let Some(&fi) = data.forces.get(i) else { continue };
-        data.tau[6 + k] = joint.project_force(&fi);
+        data.tau[6 + k] = project_force(joint, direction, &fi);
         let to_parent = data.joint_placements[i].act_force(&fi);
         data.forces[model.parent(i)] += to_parent;
     }

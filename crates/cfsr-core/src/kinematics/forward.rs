@@ -17,8 +17,9 @@ pub(crate) fn base_twist(v: &[f64]) -> Motion {
 pub(crate) fn update_joint_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<Se3> {
     let base = base_placement(model, q)?;
     data.joint_placements[0] = base;
-    for (k, joint) in model.joints().iter().enumerate() {
-        data.joint_placements[k + 1] = joint.child_placement(model.joint_q(k, q));
+    let joints = model.joints().iter().zip(model.axis_directions());
+    for ((k, (joint, &direction)), x) in joints.enumerate().zip(data.joint_placements.iter_mut().skip(1)) {
+        *x = joint.child_placement_along(direction, model.joint_q(k, q));
     }
     Ok(base)
 }
@@ -80,13 +81,13 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
     check_vector("v", v, model.nv())?;
     data.velocities[0] = base_twist(v);
     data.accelerations[0] = Motion::zero();
-    for (k, joint) in model.joints().iter().enumerate() {
+    for (k, (joint, &direction)) in model.joints().iter().zip(model.axis_directions()).enumerate() {
         let i = k + 1;
         let x = &data.joint_placements[i];
-        let vj = joint.motion(v[6 + k]);
+        let vj = super::joint_motion(joint, direction, v[6 + k]);
         let vi = x.act_inv_motion(&data.velocities[joint.parent]) + vj;
-        data.accelerations[i] =
-            x.act_inv_motion(&data.accelerations[joint.parent]) + super::cross_joint_motion(joint, &vi, v[6 + k]);
+        data.accelerations[i] = x.act_inv_motion(&data.accelerations[joint.parent])
+            + super::cross_joint_motion(joint, direction, &vi, v[6 + k]);
         data.velocities[i] = vi;
     }
     Ok(())

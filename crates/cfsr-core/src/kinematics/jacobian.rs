@@ -33,8 +33,8 @@ fn jacobian_columns_from_placements(model: &Model, data: &mut Data) {
         data.jacobian_columns[k] = Motion::new(Vector3::zeros(), axis);
         data.jacobian_columns[3 + k] = Motion::new(axis, base.translation.cross(&axis));
     }
-    for (k, joint) in model.joints().iter().enumerate() {
-        data.jacobian_columns[6 + k] = subspace_in(joint, &data.placements[k + 1]);
+    for (k, (joint, &direction)) in model.joints().iter().zip(model.axis_directions()).enumerate() {
+        data.jacobian_columns[6 + k] = subspace_in(joint, direction, &data.placements[k + 1]);
     }
 }
 

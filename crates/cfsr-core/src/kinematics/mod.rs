@@ -19,4 +19,4 @@ pub use jacobian::{body_com_jacobian, compute_jacobian_columns, frame_jacobian, 
 
 pub(crate) use forward::{base_twist, compose_base_relative, update_base_relative_placements, update_joint_placements};
 pub(crate) use jacobian::frame_jacobian_from_placements;
-pub(crate) use subspace::{cross_joint_motion, subspace_in};
+pub(crate) use subspace::{cross_joint_motion, joint_motion, project_force, subspace_in};

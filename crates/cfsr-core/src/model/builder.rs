@@ -1,6 +1,6 @@
 use nalgebra::Vector3;
 
-use super::{Body, Frame, Joint, JointKind, JointLimits};
+use super::{AxisDirection, Body, Frame, Joint, JointKind, JointLimits};
 use crate::{
     spatial::{Se3, SpatialInertia},
     Error, Name, Result, MAX_BODIES, MAX_FRAMES, MAX_JOINTS,
@@ -22,6 +22,8 @@ pub struct Model {
     bodies: [Body; MAX_BODIES],
     body_names: [Name; MAX_BODIES],
     joints: [Joint; MAX_JOINTS],
+    /// Each joint's axis direction, classified when the joint is added.
+    axis_directions: [AxisDirection; MAX_JOINTS],
     joint_names: [Name; MAX_JOINTS],
     q_index: [usize; MAX_JOINTS],
     nq: usize,
@@ -51,6 +53,7 @@ impl Model {
             bodies: [Body { inertia: SpatialInertia::zero() }; MAX_BODIES],
             body_names: [Name::empty(); MAX_BODIES],
             joints: [PLACEHOLDER_JOINT; MAX_JOINTS],
+            axis_directions: [AxisDirection::Z; MAX_JOINTS],
             joint_names: [Name::empty(); MAX_JOINTS],
             q_index: [0; MAX_JOINTS],
             nq: 7,
@@ -107,16 +110,17 @@ impl Model {
         self.push_frame(bname, body_index, Se3::identity())?;
         let slots = (
             self.joints.get_mut(k),
+            self.axis_directions.get_mut(k),
             self.joint_names.get_mut(k),
             self.q_index.get_mut(k),
             self.bodies.get_mut(body_index),
             self.body_names.get_mut(body_index),
         );
-        let (Some(j), Some(jn), Some(qi), Some(b), Some(bn)) = slots else {
+        let (Some(j), Some(d), Some(jn), Some(qi), Some(b), Some(bn)) = slots else {
             // Ruled out by the capacity check above.
             return Err(Error::CapacityExceeded { what: "joints", max: MAX_JOINTS });
         };
-        (*j, *jn, *qi, *b, *bn) = (joint, jname, self.nq, body, bname);
+        (*j, *d, *jn, *qi, *b, *bn) = (joint, AxisDirection::of(&joint.axis), jname, self.nq, body, bname);
         self.nq += joint.nq();
         self.n_joints += 1;
         Ok(body_index)
@@ -233,6 +237,10 @@ impl Model {
     /// The joints; joint `k` moves body `k + 1`.
     pub fn joints(&self) -> &[Joint] {
         &self.joints[..self.n_joints()]
+    }
+    /// The axis direction of each joint (same order as [`Model::joints`]).
+    pub(crate) fn axis_directions(&self) -> &[AxisDirection] {
+        self.axis_directions.get(..self.n_joints()).unwrap_or(&[])
     }
     /// Joint names.
     pub fn joint_names(&self) -> &[Name] {

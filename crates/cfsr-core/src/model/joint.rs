@@ -14,6 +14,80 @@ pub enum JointKind {
     Prismatic,
 }
 
+/// Direction of a joint's unit axis, classified once when the model is built (the builder
+/// stores it next to the joint): the algorithms pick the code for an axis along x, y or z,
+/// where only two rotation columns mix and `S` is a unit column, without comparing floats per
+/// call (Pinocchio's `JointModelRevolute{X,Y,Z}`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum AxisDirection {
+    /// Exactly `e_x`.
+    X,
+    /// Exactly `e_y`.
+    Y,
+    /// Exactly `e_z`.
+    Z,
+    /// Any other unit axis.
+    General,
+}
+
+impl AxisDirection {
+    /// The direction of the unit `axis`.
+    pub(crate) fn of(axis: &Vector3<f64>) -> Self {
+        match (axis.x, axis.y, axis.z) {
+            (x, y, z) if x == 1.0 && y == 0.0 && z == 0.0 => AxisDirection::X,
+            (x, y, z) if x == 0.0 && y == 1.0 && z == 0.0 => AxisDirection::Y,
+            (x, y, z) if x == 0.0 && y == 0.0 && z == 1.0 => AxisDirection::Z,
+            _ => AxisDirection::General,
+        }
+    }
+
+    /// `axis s` for the unit `axis` of this direction: the scaled unit column for a coordinate
+    /// axis (zeros exact).
+    #[inline]
+    pub(crate) fn scale(self, axis: &Vector3<f64>, s: f64) -> Vector3<f64> {
+        match self {
+            AxisDirection::X => Vector3::new(s, 0.0, 0.0),
+            AxisDirection::Y => Vector3::new(0.0, s, 0.0),
+            AxisDirection::Z => Vector3::new(0.0, 0.0, s),
+            AxisDirection::General => axis * s,
+        }
+    }
+
+    /// `axisᵀ x` for the unit `axis` of this direction: one component for a coordinate axis.
+    #[inline]
+    pub(crate) fn dot(self, axis: &Vector3<f64>, x: &Vector3<f64>) -> f64 {
+        match self {
+            AxisDirection::X => x.x,
+            AxisDirection::Y => x.y,
+            AxisDirection::Z => x.z,
+            AxisDirection::General => axis.dot(x),
+        }
+    }
+
+    /// `m × (axis s)` for the unit `axis` of this direction, without the products by its zero
+    /// entries for a coordinate axis.
+    #[inline]
+    pub(crate) fn cross_scaled(self, axis: &Vector3<f64>, m: &Vector3<f64>, s: f64) -> Vector3<f64> {
+        match self {
+            AxisDirection::X => Vector3::new(0.0, m.z * s, -(m.y * s)),
+            AxisDirection::Y => Vector3::new(-(m.z * s), 0.0, m.x * s),
+            AxisDirection::Z => Vector3::new(m.y * s, -(m.x * s), 0.0),
+            AxisDirection::General => m.cross(&(axis * s)),
+        }
+    }
+
+    /// `r axis` for the unit `axis` of this direction: a column of `r` for a coordinate axis.
+    #[inline]
+    pub(crate) fn rotate(self, r: &Matrix3<f64>, axis: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            AxisDirection::X => Vector3::new(r.m11, r.m21, r.m31),
+            AxisDirection::Y => Vector3::new(r.m12, r.m22, r.m32),
+            AxisDirection::Z => Vector3::new(r.m13, r.m23, r.m33),
+            AxisDirection::General => r * axis,
+        }
+    }
+}
+
 /// Joint limits in joint units (rad or m; rad/s or m/s; N m or N). Unbounded positions are
 /// ±∞; absent velocity/effort limits are +∞.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,8 +143,15 @@ impl Joint {
     /// `placement * Rot(axis, θ)` or `placement * Trans(axis x)`.
     #[inline]
     pub fn child_placement(&self, q: &[f64]) -> Se3 {
+        self.child_placement_along(AxisDirection::of(&self.axis), q)
+    }
+
+    /// [`Joint::child_placement`] for the joint's axis direction `direction` (classified when
+    /// the model was built).
+    #[inline]
+    pub(crate) fn child_placement_along(&self, direction: AxisDirection, q: &[f64]) -> Se3 {
         let rotate = |c: f64, s: f64| Se3 {
-            rotation: rotate_about_axis(&self.placement.rotation, &self.axis, c, s),
+            rotation: rotate_about_axis(&self.placement.rotation, &self.axis, direction, c, s),
             translation: self.placement.translation,
         };
         match (self.kind, q) {
@@ -124,7 +205,7 @@ impl Joint {
 /// `r * Rot(axis, θ)`; for an axis along x, y or z (most URDF joints) only two columns of `r`
 /// mix, as in Pinocchio's `JointModelRevolute{X,Y,Z}`.
 #[inline]
-fn rotate_about_axis(r: &Matrix3<f64>, axis: &Vector3<f64>, c: f64, s: f64) -> Matrix3<f64> {
+fn rotate_about_axis(r: &Matrix3<f64>, axis: &Vector3<f64>, direction: AxisDirection, c: f64, s: f64) -> Matrix3<f64> {
     let mix = |i: usize, j: usize| {
         // Columns i, j rotate within their plane; the axis column stays.
         let mut out = *r;
@@ -137,11 +218,11 @@ fn rotate_about_axis(r: &Matrix3<f64>, axis: &Vector3<f64>, c: f64, s: f64) -> M
         out.set_column(j, &(cj * c - ci * s));
         out
     };
-    match (axis.x, axis.y, axis.z) {
-        (x, y, z) if x == 1.0 && y == 0.0 && z == 0.0 => mix(1, 2),
-        (x, y, z) if x == 0.0 && y == 1.0 && z == 0.0 => mix(2, 0),
-        (x, y, z) if x == 0.0 && y == 0.0 && z == 1.0 => mix(0, 1),
-        _ => r * axis_rotation_cs(axis, c, s),
+    match direction {
+        AxisDirection::X => mix(1, 2),
+        AxisDirection::Y => mix(2, 0),
+        AxisDirection::Z => mix(0, 1),
+        AxisDirection::General => r * axis_rotation_cs(axis, c, s),
     }
 }
 

@@ -14,4 +14,5 @@ pub use body::Body;
 pub use builder::Model;
 pub use display::{inertia_box, link_radius_m, InertiaBox, MIN_EDGE_FRACTION, MIN_LINK_RADIUS_M};
 pub use frame::Frame;
+pub(crate) use joint::AxisDirection;
 pub use joint::{Joint, JointKind, JointLimits};
