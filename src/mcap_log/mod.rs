@@ -257,12 +257,18 @@ pub struct McapLog {
     transforms: Vec<FrameTransform>,
 }
 
-/// Chunk compression: zstd natively, none for wasm32 (the zstd C library does not build there).
+/// Chunk compression natively: zstd at level 1, which on these logs is both about twice as
+/// fast as the default level 3 and smaller (the built-in run's messages, 1 MiB chunks:
+/// 11.8 MB -> 1.49 MB at level 1, 1.66 MB at level 3).
 #[cfg(not(target_arch = "wasm32"))]
-const COMPRESSION: Option<mcap::Compression> = Some(mcap::Compression::Zstd);
-/// Chunk compression: zstd natively, none for wasm32 (the zstd C library does not build there).
+fn compressed(options: mcap::WriteOptions) -> mcap::WriteOptions {
+    options.compression(Some(mcap::Compression::Zstd)).compression_level(1)
+}
+/// Chunk compression: none for wasm32 (the zstd C library does not build there).
 #[cfg(target_arch = "wasm32")]
-const COMPRESSION: Option<mcap::Compression> = None;
+fn compressed(options: mcap::WriteOptions) -> mcap::WriteOptions {
+    options.compression(None)
+}
 
 impl McapLog {
     /// Creates the file for `path` (written as `.NAME.partial`, renamed to `path` by
@@ -284,10 +290,8 @@ impl McapLog {
         let (bodies, meshes) =
             scene::body_entities_with_visuals(model, setup.urdf, Time::from_nanos(setup.epoch_unix_ns));
         let (file, partial) = crate::output_file::create_partial(path).map_err(McapLogError::Output)?;
-        let options = mcap::WriteOptions::new()
-            .compression(COMPRESSION)
-            .profile("")
-            .library(concat!("cfsr ", env!("CARGO_PKG_VERSION")));
+        let options =
+            compressed(mcap::WriteOptions::new()).profile("").library(concat!("cfsr ", env!("CARGO_PKG_VERSION")));
         let mut writer = options.create(BufWriter::new(file))?;
         let (attachments, not_attached) = provenance::attachments(setup.scenario_toml, setup.urdf, &meshes);
         write_provenance(&mut writer, setup, &attachments, &not_attached)?;
