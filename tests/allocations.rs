@@ -1,6 +1,7 @@
 //! Heap allocations per mission step after start-up (docs/performance.md#allocations): a
-//! counting global allocator around the system one, and the built-in scenario stepped with
-//! [`MissionRun`] (evaluate then advance, no log).
+//! counting global allocator around the system one, the built-in scenario stepped with
+//! [`MissionRun`] (evaluate then advance, no log), and the same scenario flown with its MCAP
+//! log ([`cfsr::mission::run_logged`]).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -101,7 +102,7 @@ impl cfsr::mission::RunObserver for LoggedRunCounts {
 }
 
 #[test]
-fn with_the_mcap_log_only_the_logged_samples_and_the_flushes_allocate() {
+fn with_the_mcap_log_most_steps_allocate_nothing() {
     let scenario = Scenario::default();
     let dir = std::env::temp_dir().join(format!("cfsr_allocations_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -126,13 +127,21 @@ fn with_the_mcap_log_only_the_logged_samples_and_the_flushes_allocate() {
     // The log is flushed (its chunk closed) every 500 ms of wall time: that step allocates.
     let flushes = (elapsed_s / 0.5) as usize + 1;
     let most = per_sample.iter().map(|&(_, after)| after).max().unwrap_or(0);
-    let least = per_sample.iter().map(|&(_, after)| after).min().unwrap_or(0);
+    let allocating_samples = per_sample.iter().filter(|&&(_, after)| after > 0).count();
     eprintln!(
-        "unsampled steps allocating {quiet_allocating:?} (<= {flushes} flushes); per logged sample {least} to {most}"
+        "unsampled steps allocating {quiet_allocating:?} (<= {flushes} flushes); {allocating_samples} of {} logged \
+         samples allocate, at most {most}",
+        per_sample.len()
     );
     assert!(quiet_allocating.len() <= flushes, "{quiet_allocating:?}");
     assert!(per_sample.iter().filter(|&&(before, _)| before > 0).count() <= flushes, "{per_sample:?}");
-    // Each logged sample builds its scene entities (strings and primitive lists): a bounded
-    // number of allocations, not one per logged number.
+    // The marker messages are rewritten in place: most logged samples allocate nothing. What
+    // remains is the mcap writer's (its per-chunk message indexes growing, a chunk closing:
+    // 169 of 1498 samples, at most 38 allocations, when measured).
+    assert!(
+        allocating_samples * 4 <= per_sample.len(),
+        "{allocating_samples} of {} samples allocate",
+        per_sample.len()
+    );
     assert!(most <= 64, "{most} allocations in one logged sample");
 }

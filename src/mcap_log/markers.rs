@@ -136,33 +136,57 @@ impl Trail {
     }
 }
 
-/// A line strip through `points` (LVLH, rounded to micrometres).
-pub fn trail_entity(stamp: Time, frame: &str, id: &str, points: &[[f64; 3]]) -> SceneEntity {
-    let mut e = SceneEntity::new(stamp, frame, id);
-    e.lines.push(LinePrimitive {
-        line_type: 0,
-        pose: Pose::at(Vector3 { x: 0.0, y: 0.0, z: 0.0 }),
-        thickness: TRAIL_THICKNESS_PX,
-        scale_invariant: true,
-        points: points.iter().map(|&p| point_um(p)).collect(),
-        color: TRAIL_COLOR,
-        colors: Vec::new(),
-        indices: Vec::new(),
-    });
+/// Entity `slot` of `entities`, ready to be filled for `id` in `frame` at `stamp`: the one
+/// already there, reused in place (no allocation) when it has that id and frame, else a new
+/// one (the entities from `slot` on dropped). Its primitive lists are what the caller left.
+pub fn entity_at<'a>(
+    entities: &'a mut Vec<SceneEntity>,
+    slot: usize,
+    stamp: Time,
+    frame: &str,
+    id: &str,
+) -> &'a mut SceneEntity {
+    if !entities.get(slot).is_some_and(|e| e.id == id && e.frame_id == frame) {
+        entities.truncate(slot);
+        entities.push(SceneEntity::new(stamp, frame, id));
+    }
+    let e = &mut entities[slot];
+    e.timestamp = stamp;
     e
 }
 
-/// The grasp-point sphere at `p` (LVLH).
-pub fn grasp_entity(stamp: Time, frame: &str, p: [f64; 3]) -> Result<SceneEntity, McapLogError> {
+/// Makes `e`'s only primitive the line strip through `points` (LVLH, rounded to
+/// micrometres), reusing its line and point list when it has one.
+pub fn set_trail(e: &mut SceneEntity, points: &[[f64; 3]]) {
+    e.lines.truncate(1);
+    if e.lines.is_empty() {
+        e.lines.push(LinePrimitive {
+            line_type: 0,
+            pose: Pose::at(Vector3 { x: 0.0, y: 0.0, z: 0.0 }),
+            thickness: TRAIL_THICKNESS_PX,
+            scale_invariant: true,
+            points: Vec::with_capacity(points.len()),
+            color: TRAIL_COLOR,
+            colors: Vec::new(),
+            indices: Vec::new(),
+        });
+    }
+    let line = &mut e.lines[0];
+    line.points.clear();
+    line.points.extend(points.iter().map(|&p| point_um(p)));
+}
+
+/// Makes `e`'s only primitive the grasp-point sphere at `p` (LVLH).
+pub fn set_grasp(e: &mut SceneEntity, p: [f64; 3]) -> Result<(), McapLogError> {
     check_finite("grasp point", &p)?;
-    let mut e = SceneEntity::new(stamp, frame, GRASP_ENTITY_ID);
     let d = GRASP_DIAMETER_M;
+    e.spheres.clear();
     e.spheres.push(SpherePrimitive {
         pose: Pose::at(point_um(p)),
         size: Vector3 { x: d, y: d, z: d },
         color: GRASP_COLOR,
     });
-    Ok(e)
+    Ok(())
 }
 
 /// The orientation taking the local +x axis onto `d` (a half turn about z when `d` ∥ −x).
@@ -191,38 +215,37 @@ pub fn arrow(v: [f64; 3], per_m: f64, color: Color) -> Option<ArrowPrimitive> {
     })
 }
 
-/// The arrows of `wrench` at the origin of the base frame `frame`: force then torque.
-fn wrench_entity(
-    stamp: Time,
-    frame: &str,
-    id: &str,
-    wrench: &BaseWrench,
-    scale: &ArrowScale,
-    colors: [Color; 2],
-) -> Result<SceneEntity, McapLogError> {
-    check_finite("base force", &wrench.force_B_n)?;
-    check_finite("base torque", &wrench.torque_B_nm)?;
-    let mut e = SceneEntity::new(stamp, frame, id);
+/// Makes `e`'s primitives the arrows of `wrench` at the origin of its frame: force then torque.
+fn set_wrench(e: &mut SceneEntity, wrench: &BaseWrench, scale: &ArrowScale, colors: [Color; 2]) {
+    e.arrows.clear();
     e.arrows.extend(arrow(wrench.force_B_n, scale.force_n_per_m, colors[0]));
     e.arrows.extend(arrow(wrench.torque_B_nm, scale.torque_nm_per_m, colors[1]));
-    Ok(e)
 }
 
-/// The commanded-wrench and arm-reaction entities of `markers` in the base frame `frame`.
-pub fn arrow_entities(
+/// Makes `entities` the commanded-wrench and arm-reaction entities of `markers` in the base
+/// frame `frame`, reusing those already there ([`entity_at`]).
+pub fn set_arrow_entities(
+    entities: &mut Vec<SceneEntity>,
     stamp: Time,
     frame: &str,
     markers: &Markers,
     scale: &ArrowScale,
-) -> Result<Vec<SceneEntity>, McapLogError> {
-    let mut out = Vec::new();
-    if let Some(w) = &markers.commanded_B {
-        out.push(wrench_entity(stamp, frame, BASE_WRENCH_ENTITY_ID, w, scale, [BASE_FORCE_COLOR, BASE_TORQUE_COLOR])?);
+) -> Result<(), McapLogError> {
+    let wrenches = [
+        (&markers.commanded_B, BASE_WRENCH_ENTITY_ID, [BASE_FORCE_COLOR, BASE_TORQUE_COLOR]),
+        (&markers.arm_reaction_B, ARM_REACTION_ENTITY_ID, [ARM_FORCE_COLOR, ARM_TORQUE_COLOR]),
+    ];
+    let mut n = 0;
+    for (wrench, id, colors) in wrenches {
+        if let Some(w) = wrench {
+            check_finite("base force", &w.force_B_n)?;
+            check_finite("base torque", &w.torque_B_nm)?;
+            set_wrench(entity_at(entities, n, stamp, frame, id), w, scale, colors);
+            n += 1;
+        }
     }
-    if let Some(w) = &markers.arm_reaction_B {
-        out.push(wrench_entity(stamp, frame, ARM_REACTION_ENTITY_ID, w, scale, [ARM_FORCE_COLOR, ARM_TORQUE_COLOR])?);
-    }
-    Ok(out)
+    entities.truncate(n);
+    Ok(())
 }
 
 #[cfg(test)]

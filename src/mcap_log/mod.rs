@@ -255,6 +255,11 @@ pub struct McapLog {
     /// The `/tf` batch of the last [`McapLog::log_frames`]: one transform per edge of the
     /// frame tree and `lvlh → target`, names fixed, poses updated in place.
     transforms: Vec<FrameTransform>,
+    /// The `/markers`, `/arrows` and `/trail` messages of the last [`McapLog::log_markers`],
+    /// rewritten in place at each step (their strings and lists reused).
+    marker_update: SceneUpdate,
+    arrow_update: SceneUpdate,
+    trail_update: SceneUpdate,
 }
 
 /// Chunk compression natively: zstd at level 1, which on these logs is both about twice as
@@ -320,6 +325,9 @@ impl McapLog {
             json: HashMap::new(),
             buf: Vec::new(),
             transforms: Vec::new(),
+            marker_update: SceneUpdate { deletions: foxglove::EmptyList, entities: Vec::new() },
+            arrow_update: SceneUpdate { deletions: foxglove::EmptyList, entities: Vec::new() },
+            trail_update: SceneUpdate { deletions: foxglove::EmptyList, entities: Vec::new() },
         };
         let origin = Se3::identity();
         log.transforms =
@@ -397,37 +405,29 @@ impl McapLog {
     pub fn log_markers(&mut self, t: f64, m: &Markers) -> Result<(), McapLogError> {
         let ns = self.stamp_ns(t)?;
         let stamp = Time::from_nanos(ns);
-        let mut entities = Vec::new();
+        let entities = &mut self.marker_update.entities;
+        let mut n = 0;
         if let Some(p) = m.grasp_point_L {
-            entities.push(markers::grasp_entity(stamp, LVLH_FRAME, p)?);
+            markers::set_grasp(markers::entity_at(entities, n, stamp, LVLH_FRAME, markers::GRASP_ENTITY_ID), p)?;
+            n += 1;
         }
         if let Some(p) = m.end_effector_L {
             check_finite("end-effector position", &p)?;
             if let Some(keyframe) = self.trail.push(p) {
-                let e = markers::trail_entity(stamp, LVLH_FRAME, markers::TRAIL_ENTITY_ID, keyframe);
-                let update = SceneUpdate { deletions: foxglove::EmptyList, entities: vec![e] };
-                write(&mut self.writer, &mut self.buf, &mut self.trail_channel, ns, &update)?;
+                let whole = &mut self.trail_update.entities;
+                markers::set_trail(markers::entity_at(whole, 0, stamp, LVLH_FRAME, markers::TRAIL_ENTITY_ID), keyframe);
+                write(&mut self.writer, &mut self.buf, &mut self.trail_channel, ns, &self.trail_update)?;
             }
-            let recent = self.trail.recent();
-            entities.push(markers::trail_entity(stamp, LVLH_FRAME, markers::TRAIL_RECENT_ENTITY_ID, recent));
+            let id = markers::TRAIL_RECENT_ENTITY_ID;
+            markers::set_trail(markers::entity_at(entities, n, stamp, LVLH_FRAME, id), self.trail.recent());
+            n += 1;
         }
-        write(
-            &mut self.writer,
-            &mut self.buf,
-            &mut self.markers,
-            ns,
-            &SceneUpdate { deletions: foxglove::EmptyList, entities },
-        )?;
+        entities.truncate(n);
+        write(&mut self.writer, &mut self.buf, &mut self.markers, ns, &self.marker_update)?;
         if m.commanded_B.is_some() || m.arm_reaction_B.is_some() {
             let base = self.model.body_names()[0].as_str();
-            let entities = markers::arrow_entities(stamp, base, m, &self.arrow_scale)?;
-            write(
-                &mut self.writer,
-                &mut self.buf,
-                &mut self.arrows,
-                ns,
-                &SceneUpdate { deletions: foxglove::EmptyList, entities },
-            )?;
+            markers::set_arrow_entities(&mut self.arrow_update.entities, stamp, base, m, &self.arrow_scale)?;
+            write(&mut self.writer, &mut self.buf, &mut self.arrows, ns, &self.arrow_update)?;
         }
         Ok(())
     }
