@@ -32,10 +32,10 @@ PHASES = [
     ("whole run (`run_observed`)", r"::run_observed$"),
     ("RK4 step (`MissionRun::advance`: 4 stages)", r"MissionRun::advance$"),
     ("controller at the 5 evaluations (`Controller::compute_sharing`)", r"Controller::compute(_sharing)?$"),
-    ("hybrid dynamics (RNEA + CRBA + solve)", r"hybrid::hybrid_dynamics$"),
+    ("hybrid dynamics (RNEA + CRBA + solve)", r"hybrid::hybrid_from_joint_placements$"),
     ("ABA of the simulator", r"dynamics::aba::aba$"),
     ("orbital environment forces", r"Environment as cfsr_core::integrate::ForceProvider>::forces$"),
-    ("whole-body IK (`resolved_rates`)", r"ik::resolved_rates$"),
+    ("whole-body IK (`resolved_rates`)", r"ik::resolved_rates_from_placements$"),
     ("forward kinematics", r"kinematics::forward::forward_kinematics$"),
     ("joint placements (all algorithms)", r"update_joint_placements$"),
     ("step evaluation (`MissionRun::evaluate`: controller, reaction, metrics)", r"MissionRun::evaluate$"),
@@ -161,7 +161,11 @@ in the phases above.
   formatter, so the bytes are serde_json's), and the numeric topics are typed structs. What
   remains is mostly formatting the numbers ("JSON number formatting") and copying the
   messages into the chunk; the zstd compression of the chunks runs on a worker thread (its
-  row is outside the run's total). A binary message encoding would remove most of both, but
+  row is outside the run's total, but counts on one core). It compresses at level 1, which
+  on these logs is faster than the default level 3 and smaller (the built-in run's messages
+  in 1 MiB blocks, `zstd -b1` and `-b3`: 11.8 MB to 1.49 MB at 110 MB/s and to 1.66 MB at
+  57 MB/s; in the run, a quarter fewer compression instructions and a 9 % smaller file); the
+  negative levels are faster still but 1.7 times larger. A binary message encoding would remove most of the formatting and the copies, but
   changes the log's schemas.
 - **The generic algorithms**, per call on a 7-joint arm (callgrind, x86-64-v3 build; the
   default servicer within 2 %):
@@ -183,17 +187,35 @@ in the phases above.
     product (the test costs what it saves). The next gain is joint kinds whose axis is fixed
     when the model is built (zero entries skipped without a runtime test), or a
     model-specialised module generated for one robot: not built.
-- **The orbital environment** propagates the target orbit (Kepler's equation) at each of the
-  five force evaluations of a step, three of them at distinct times; caching the state per
-  time would need interior mutability in the `Copy`, shareable `Environment`: not done.
+- **The orbital environment** ("orbital environment forces", about 4,200 instructions per
+  evaluation on the default servicer) is per body: the CoM in LVLH, the differential gravity
+  (the target's `|R_t|²` and `μ/|R_t|³` made once per evaluation), the gravity-gradient
+  torque in body axes with the body's inertia about its CoM, and the conversion into body
+  coordinates. The target's state (Keplerian orbit: the perifocal rotation made once when
+  the orbit is built, no Newton iteration on a circular orbit) is about 400 instructions of
+  it; five evaluations a step at three distinct times, so a per-time cache would save about
+  800 instructions a step (0.3 %), not worth a second way into the environment.
+- **The RK4 step around its stages** (integrator state updates, the quaternion and joint
+  `(cos, sin)` normalisation, the configuration rate) is a few thousand instructions a step;
+  without a controller that shares its forces (the `--bench simulation` step), a stage
+  runs a forward kinematics pass for the forces and the ABA computes the joint placements
+  again: an ABA that accepts the placements of that pass would save about 3,500 instructions
+  a stage on ur5.
 
 ## Allocations
 
 A mission step allocates nothing on the heap once the run has started: the workspaces
 (`Data`) are made once per run, fixed-size buffers live on the stack, and the per-step series
 are reserved for the whole run when it starts. `tests/allocations.rs` counts allocations with a
-counting global allocator over every step of the built-in scenario and fails on any. The MCAP
-log (`cfsr run`) allocates for its messages; the core (`cfsr-core`) never allocates.
+counting global allocator over every step of the built-in scenario and fails on any. The core
+(`cfsr-core`) never allocates. With the MCAP log (`cfsr run`), a step without a log sample
+allocates nothing either (also counted by `tests/allocations.rs`), and neither do most
+logged samples: the marker messages (`/markers`, `/arrows`, `/trail`) keep their scene
+entities from one sample to the next and rewrite them in place, and the message text goes
+into one reused buffer. What still allocates is inside the `mcap` writer: its per-chunk
+message indexes grow as a chunk fills (a few allocations now and then) and a closing chunk
+(about 35 allocations, once per MiB of messages, or at the flush every 500 ms); and the
+trail keyframe's list while the trail grows.
 
 ## How to profile
 
