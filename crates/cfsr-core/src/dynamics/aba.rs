@@ -1,7 +1,7 @@
 use crate::{
     config::check_vector,
     dynamics::{base_wrench, write_public6, ExternalForces, RootMotion},
-    kinematics::{base_twist, subspace_in, update_base_relative_placements},
+    kinematics::{base_twist, compose_base_relative, subspace_in, update_joint_placements},
     Data, Error, Model, Result,
 };
 
@@ -23,7 +23,23 @@ pub fn aba<'d>(
     root: &RootMotion,
     fext: Option<&ExternalForces>,
 ) -> Result<&'d [f64]> {
-    let base = update_base_relative_placements(model, data, q)?;
+    update_joint_placements(model, data, q)?;
+    aba_from_joint_placements(model, data, v, tau, root, fext)
+}
+
+/// The ABA of [`aba`] from the `data.joint_placements` of a configuration already validated
+/// and placed (a forward kinematics pass on the same model and `q`, as an integrator stage
+/// makes for the environment forces): the stage's algorithms share one placement pass.
+pub(crate) fn aba_from_joint_placements<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    v: &[f64],
+    tau: &[f64],
+    root: &RootMotion,
+    fext: Option<&ExternalForces>,
+) -> Result<&'d [f64]> {
+    let base = data.joint_placements[0];
+    compose_base_relative(model, data);
     check_vector("v", v, model.nv())?;
     check_vector("tau", tau, model.nv())?;
     root.check()?;

@@ -16,6 +16,7 @@ mod reaction;
 mod rnea;
 
 pub use aba::aba;
+pub(crate) use aba::aba_from_joint_placements;
 pub use centroidal::centroidal_momentum_matrix;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;

@@ -1,6 +1,6 @@
 use super::{ForceProvider, StageForces};
 use crate::{
-    dynamics::{aba, RootMotion},
+    dynamics::{aba, aba_from_joint_placements, RootMotion},
     kinematics::forward_kinematics,
     spatial::Force,
     Data, Model, Result, MAX_NV,
@@ -32,6 +32,8 @@ where
                 // Only the model's bodies: the ABA ignores the entries past them.
                 forces.fext.forces.iter_mut().take(model.n_bodies()).for_each(|f| *f = Force::zero());
                 forces.root = env.forces(model, data, t, v, &mut forces.fext)?;
+                // The forward kinematics pass above placed the joints at `q`.
+                return aba_from_joint_placements(model, data, v, &tau[..model.nv()], &forces.root, Some(&forces.fext));
             }
             aba(model, data, q, v, &tau[..model.nv()], &forces.root, Some(&forces.fext))
         }
