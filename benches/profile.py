@@ -149,9 +149,10 @@ in the phases above.
 - **What a stage still computes.** The controller's hybrid dynamics (an RNEA and a CRBA and
   the solve), its whole-body IK with the end-effector Jacobian, and the simulator's ABA are
   the rows "hybrid dynamics", "whole-body IK" and "ABA of the simulator": most of the run.
-  Each of these algorithms computes its own joint placements from `q` ("joint placements":
-  the sines and cosines and the 3×3 products of every joint, four to five times per stage);
-  sharing them needs the algorithms to accept the placements of a forward pass.
+  Inside the controller one placement pass serves them all: the IK's frame Jacobian, the
+  generalized Jacobian and the hybrid dynamics read the joint placements its forward
+  kinematics left in `Data` (crate-internal `*_from_placements` entry points). The
+  simulator's ABA keeps its own pass, since it works on the simulator's `Data`.
 - **The step evaluation** repeats the controller at the step's state for the metrics and the
   log. The first RK4 stage is at the same configuration but at the simulator's clock (a sum
   of `dt`, not `k dt`) and on a re-normalised quaternion, so reusing its output would change
@@ -167,26 +168,33 @@ in the phases above.
   57 MB/s; in the run, a quarter fewer compression instructions and a 9 % smaller file); the
   negative levels are faster still but 1.7 times larger. A binary message encoding would remove most of the formatting and the copies, but
   changes the log's schemas.
-- **The generic algorithms**, per call on a 7-joint arm (callgrind, x86-64-v3 build; the
-  default servicer within 2 %):
-  - ABA about 9,300 instructions: joint placements 1,540 (sine and cosine 390, joint
-    rotations 390, base placement 280), placements relative to the base 575, body inertias
-    into base coordinates 1,225, the base's 6×6 Cholesky 740 and the three recursions about
-    5,200, of which about 2,300 are the articulated-inertia arithmetic (`I^A S`, the rank-one
-    downdate, `I^A c`, the sum into the parent: about 330 floating-point operations a joint).
-    The articulated inertias store their symmetric 3×3 blocks as lower triangles.
-  - RNEA about 5,500: joint placements 1,540 (28 %) and the two recursions about 4,000 (per
-    joint two motion transforms, two inertia products, a force cross product and a force
-    transform).
-  - CRBA about 5,350: placements 2,125 (40 %), body inertias into base coordinates 1,225
-    (23 %), the composite sums and the entries of H about 1,950.
-  - ABA and CRBA use the world-frame formulation in base coordinates; what is left per joint
-    is mostly the arithmetic it needs, and the sines and cosines come from libm so results
-    are the same on every target. Tried without gain: forming R I Rᵀ as two whole 3×3
-    products (+300 instructions a call) and a runtime z-axis case of the joint-twist cross
-    product (the test costs what it saves). The next gain is joint kinds whose axis is fixed
-    when the model is built (zero entries skipped without a runtime test), or a
-    model-specialised module generated for one robot: not built.
+- **The generic algorithms**, per call on the 9-joint panda (callgrind, x86-64-v3 build of
+  `cargo bench --bench dynamics`; ur5 and the default servicer scale with their joints):
+  - ABA about 11,200 instructions: joint placements 1,720, the nine body inertias into base
+    coordinates 1,575 (175 each), placements relative to the base 753, the base's 6×6 solve
+    743, and the three recursions about 6,430 (about 700 a joint: `I^A S`, the rank-one
+    downdate, `I^A c`, the sum into the parent). The articulated inertias store their
+    symmetric 3×3 blocks as lower triangles.
+  - RNEA about 6,900: placements 1,720 and the two recursions 5,170 (about 570 a joint,
+    about 300 floating-point operations: two motion transforms, two inertia products, a
+    force cross product and a force transform).
+  - CRBA about 6,670: placements 1,720, composition relative to the base 753, body inertias
+    into base coordinates 1,575, composite sums and the entries of H 2,626.
+  - Each joint's axis direction (x, y, z or general) is classified once when the model is
+    built (`Model::add_joint`, so also `Model::from_blob`): the joint rotation mixes two
+    columns, and `S q̇`, `Sᵀ f`, the joint-twist cross product and `X S` pick components
+    instead of multiplying by exact zeros. That took 2–4 % off each algorithm, with the
+    same values.
+  - Tried without gain: forcing inline the joint-twist cross product and the inverse
+    motion transform (ABA 11,223 → 11,219, RNEA 5,169 → 5,232 instructions), forming R I Rᵀ
+    as two whole 3×3 products (+300 a call), a runtime z-axis test per call (the test costs
+    what it saves).
+  - What is left is the arithmetic of the recursions: against Pinocchio's Eigen code, which
+    vectorises its 6-vector and 3×3 operations, nalgebra's 3-vectors mostly do not. Next
+    steps, not built: the ABA's articulated inertia made straight from the body inertia
+    (one conversion instead of two), one triangle of H written and mirrored, a
+    structure-of-arrays or SIMD layout, or a model-specialised module generated for one
+    robot with its constants folded.
 - **The orbital environment** ("orbital environment forces", about 4,200 instructions per
   evaluation on the default servicer) is per body: the CoM in LVLH, the differential gravity
   (the target's `|R_t|²` and `μ/|R_t|³` made once per evaluation), the gravity-gradient
@@ -196,11 +204,11 @@ in the phases above.
   it; five evaluations a step at three distinct times, so a per-time cache would save about
   800 instructions a step (0.3 %), not worth a second way into the environment.
 - **The RK4 step around its stages** (integrator state updates, the quaternion and joint
-  `(cos, sin)` normalisation, the configuration rate) is a few thousand instructions a step;
-  without a controller that shares its forces (the `--bench simulation` step), a stage
-  runs a forward kinematics pass for the forces and the ABA computes the joint placements
-  again: an ABA that accepts the placements of that pass would save about 3,500 instructions
-  a stage on ur5.
+  `(cos, sin)` normalisation, the configuration rate) is a few thousand instructions a step.
+  Without a controller that shares its forces (the `--bench simulation` step), a stage runs
+  one forward kinematics pass for the forces and the ABA reads its joint placements
+  (crate-internal `aba_from_joint_placements`): one placement pass per stage. The four
+  ABAs and the four force evaluations are then nearly the whole step.
 
 ## Allocations
 
