@@ -33,7 +33,7 @@ PHASES = [
     ("RK4 step (`MissionRun::advance`: 4 stages)", r"MissionRun::advance$"),
     ("controller at the 5 evaluations (`Controller::compute_sharing`)", r"Controller::compute(_sharing)?$"),
     ("hybrid dynamics (RNEA + CRBA + solve)", r"hybrid::hybrid_from_joint_placements$"),
-    ("ABA of the simulator", r"dynamics::aba::aba$"),
+    ("ABA of the simulator (after its joint placements)", r"dynamics::aba::aba_from_joint_placements$"),
     ("orbital environment forces", r"Environment as cfsr_core::integrate::ForceProvider>::forces$"),
     ("whole-body IK (`resolved_rates`)", r"ik::resolved_rates_from_placements$"),
     ("forward kinematics", r"kinematics::forward::forward_kinematics$"),
@@ -209,6 +209,15 @@ in the phases above.
   one forward kinematics pass for the forces and the ABA reads its joint placements
   (crate-internal `aba_from_joint_placements`): one placement pass per stage. The four
   ABAs and the four force evaluations are then nearly the whole step.
+- **A Python call** (`Robot.forward_dynamics` on ur5; callgrind of a Python loop of 20,000
+  calls, about 11,800 instructions a call): the core's ABA 9,924 (84 %), the output numpy
+  array ≈ 610, the argument checks 283, argument parsing, the workspace lock and the method
+  body ≈ 240, the pyo3 entry ≈ 50, the interpreter's loop and call ≈ 300. Contiguous
+  float64 `q`, `v` and `tau` are read in place (no copies); other inputs take the converting
+  path with the same errors. A binding that cost nothing would be at about 0.39× of
+  `pin.aba`, so the Python figure follows the ABA's. Tried without a measurable gain: reading
+  the array fields directly (about 150 instructions), caching the float64 dtype (about 50)
+  and a lock-free workspace (about 20).
 
 ## Allocations
 
