@@ -207,8 +207,14 @@ in the phases above.
   `(cos, sin)` normalisation, the configuration rate) is a few thousand instructions a step.
   Without a controller that shares its forces (the `--bench simulation` step), a stage runs
   one forward kinematics pass for the forces and the ABA reads its joint placements
-  (crate-internal `aba_from_joint_placements`): one placement pass per stage. The four
-  ABAs and the four force evaluations are then nearly the whole step.
+  (crate-internal `aba_from_joint_placements`): one placement pass per stage. Callgrind of
+  `--bench rk4_step --profile-time 3` (portable build, 7,627 steps of ur5 with the orbital
+  environment): about 71,700 instructions a step (77,000 with a second placement pass),
+  of which the four ABAs 35,200 (49 %), the four force evaluations 14,800 (21 %), the four
+  forward kinematics passes 13,700 (19 %), `memset` 2,700 and the integrator's own updates
+  about 5,000. MuJoCo's RK4 `mj_step` on the same model takes about 1.6 times as long, so
+  the 0.3× target needs the ABA and the per-body forces at about half their cost: the
+  generic-algorithm items above.
 - **A Python call** (`Robot.forward_dynamics` on ur5; callgrind of a Python loop of 20,000
   calls, about 11,800 instructions a call): the core's ABA 9,924 (84 %), the output numpy
   array ≈ 610, the argument checks 283, argument parsing, the workspace lock and the method
