@@ -35,7 +35,7 @@ current `cfsr` wheel into `.venv` itself):
 ```sh
 test -x .venv/bin/python || python3 -m venv .venv   # the test command's venv
 .venv/bin/pip install -r tests/requirements.txt -r benches/requirements.txt
-benches/run_all.sh                          # every suite, about 20 minutes
+benches/run_all.sh                          # every suite: about 20 minutes, 40 from a fresh clone (builds)
 BENCH_SUITES="dynamics mission" benches/run_all.sh   # a subset
 # a quick check of the script, written elsewhere
 BENCH_CRITERION_ARGS="--warm-up-time 0.1 --measurement-time 0.2 --noplot" BENCH_PAGE=target/benchmarks.md benches/run_all.sh
