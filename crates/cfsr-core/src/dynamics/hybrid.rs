@@ -74,6 +74,11 @@ fn hybrid_from_joint_placements(
     fext: Option<&ExternalForces>,
 ) -> Result<()> {
     let nv = model.nv();
+    // Checked by the callers (nv each); re-sliced here so that the bound is visible to the
+    // optimiser in this function (no bounds checks below).
+    let (Some(prescribed), Some(accel), Some(tau)) = (prescribed.get(..nv), accel.get(..nv), tau.get(..nv)) else {
+        return Err(Error::WrongLength { what: "prescribed", expected: nv, got: prescribed.len() });
+    };
     let zero = [0.0; MAX_NV];
     let mut b = [0.0; MAX_NV];
     for (bk, &x) in b.iter_mut().zip(rnea_from_joint_placements(model, data, v, Some(&zero[..nv]), root, fext)?) {
