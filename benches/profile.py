@@ -32,7 +32,7 @@ PHASES = [
     ("whole run (`run_observed`)", r"::run_observed$"),
     ("RK4 step (`MissionRun::advance`: 4 stages)", r"MissionRun::advance$"),
     ("controller at the 5 evaluations (`Controller::compute_sharing`)", r"Controller::compute(_sharing)?$"),
-    ("hybrid dynamics (RNEA + CRBA + solve)", r"hybrid::hybrid_from_joint_placements$"),
+    ("hybrid dynamics (RNEA + CRBA + solve)", r"hybrid::hybrid_dynamics_from_joint_placements$"),
     ("ABA of the simulator (after its joint placements)", r"dynamics::aba::aba_from_joint_placements$"),
     ("orbital environment forces", r"Environment as cfsr_core::integrate::ForceProvider>::forces$"),
     ("whole-body IK (`resolved_rates`)", r"ik::resolved_rates_from_placements$"),

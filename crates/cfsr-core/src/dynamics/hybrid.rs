@@ -28,7 +28,24 @@ pub fn hybrid_dynamics(
 ) -> Result<()> {
     check_hybrid_arguments(model, prescribed, accel, tau)?;
     update_joint_placements(model, data, q)?;
-    hybrid_from_joint_placements(model, data, v, prescribed, accel, tau, root, fext)
+    hybrid_dynamics_from_joint_placements(model, data, v, prescribed, accel, tau, root, fext)
+}
+
+/// Checks the lengths of the hybrid-dynamics inputs (nv each) and returns them sliced to
+/// nv, so that the bound is visible to the optimiser where they are indexed.
+fn check_hybrid_arguments<'a>(
+    model: &Model,
+    prescribed: &'a [bool],
+    accel: &'a [f64],
+    tau: &'a [f64],
+) -> Result<(&'a [bool], &'a [f64], &'a [f64])> {
+    let nv = model.nv();
+    check_vector("accel", accel, nv)?;
+    check_vector("tau", tau, nv)?;
+    match (prescribed.get(..nv), accel.get(..nv), tau.get(..nv)) {
+        (Some(p), Some(a), Some(t)) if prescribed.len() == nv => Ok((p, a, t)),
+        _ => Err(Error::WrongLength { what: "prescribed", expected: nv, got: prescribed.len() }),
+    }
 }
 
 /// The hybrid dynamics of [`hybrid_dynamics`] from the `data.joint_placements` of a
@@ -45,40 +62,8 @@ pub(crate) fn hybrid_dynamics_from_joint_placements(
     root: &RootMotion,
     fext: Option<&ExternalForces>,
 ) -> Result<()> {
-    check_hybrid_arguments(model, prescribed, accel, tau)?;
-    hybrid_from_joint_placements(model, data, v, prescribed, accel, tau, root, fext)
-}
-
-/// Checks the lengths of the hybrid-dynamics inputs (nv each).
-fn check_hybrid_arguments(model: &Model, prescribed: &[bool], accel: &[f64], tau: &[f64]) -> Result<()> {
+    let (prescribed, accel, tau) = check_hybrid_arguments(model, prescribed, accel, tau)?;
     let nv = model.nv();
-    check_vector("accel", accel, nv)?;
-    check_vector("tau", tau, nv)?;
-    if prescribed.len() != nv {
-        return Err(Error::WrongLength { what: "prescribed", expected: nv, got: prescribed.len() });
-    }
-    Ok(())
-}
-
-/// The RNEA bias, the CRBA and the solve of [`hybrid_dynamics`] on checked inputs, from the
-/// joint placements in `data`.
-#[allow(clippy::too_many_arguments)]
-fn hybrid_from_joint_placements(
-    model: &Model,
-    data: &mut Data,
-    v: &[f64],
-    prescribed: &[bool],
-    accel: &[f64],
-    tau: &[f64],
-    root: &RootMotion,
-    fext: Option<&ExternalForces>,
-) -> Result<()> {
-    let nv = model.nv();
-    // Checked by the callers (nv each); re-sliced here so that the bound is visible to the
-    // optimiser in this function (no bounds checks below).
-    let (Some(prescribed), Some(accel), Some(tau)) = (prescribed.get(..nv), accel.get(..nv), tau.get(..nv)) else {
-        return Err(Error::WrongLength { what: "prescribed", expected: nv, got: prescribed.len() });
-    };
     let zero = [0.0; MAX_NV];
     let mut b = [0.0; MAX_NV];
     for (bk, &x) in b.iter_mut().zip(rnea_from_joint_placements(model, data, v, Some(&zero[..nv]), root, fext)?) {
