@@ -12,22 +12,77 @@ pub const MAX_CAMPAIGN_BYTES: u64 = 1 << 20;
 /// Largest number of runs of one campaign.
 pub const MAX_RUNS: u64 = 1 << 40;
 
-/// A success condition on one metric of the run summary: `min <= metric <= max`.
+/// A success condition on one metric of the run summary: `min <= metric <= max` for a number
+/// (a boolean is 1 or 0), or membership of `one_of` for a text metric.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Condition {
-    /// The metric (a numeric key of `cfsr run --summary`).
+    /// The metric (a key of `cfsr run --summary`).
     pub metric: String,
     /// Smallest value that succeeds.
     pub min: Option<f64>,
     /// Largest value that succeeds.
     pub max: Option<f64>,
+    /// The accepted values of a text metric (empty for a numeric condition).
+    pub one_of: Vec<String>,
 }
 
 impl Condition {
-    /// Whether `x` satisfies the condition (NaN never does).
-    pub fn holds(&self, x: f64) -> bool {
-        !x.is_nan() && self.min.is_none_or(|m| x >= m) && self.max.is_none_or(|m| x <= m)
+    /// Whether the metric's table value satisfies the condition (NaN never does).
+    pub fn holds(&self, value: &crate::table::Value) -> bool {
+        match value {
+            crate::table::Value::F64(x) => {
+                self.one_of.is_empty()
+                    && !x.is_nan()
+                    && self.min.is_none_or(|m| *x >= m)
+                    && self.max.is_none_or(|m| *x <= m)
+            }
+            crate::table::Value::Str(s) => self.one_of.iter().any(|o| o == s),
+            _ => false,
+        }
     }
+
+    /// Whether this is a condition on a text metric.
+    pub fn is_text(&self) -> bool {
+        !self.one_of.is_empty()
+    }
+}
+
+/// The condition on `metric` written as `cond`: `{ min, max }`, a boolean, a string or an
+/// array of strings.
+fn condition(metric: &str, cond: &Value) -> Result<Condition, CampaignError> {
+    let key = format!("campaign.success.{metric}");
+    let expected =
+        "`{ min = .., max = .. }`, `true`/`false` (a boolean metric), a string or an array of strings (a text metric)";
+    let (min, max, one_of) = match cond {
+        Value::Boolean(b) => {
+            let x = f64::from(u8::from(*b));
+            (Some(x), Some(x), Vec::new())
+        }
+        Value::String(s) => (None, None, vec![s.clone()]),
+        Value::Array(items) => {
+            let texts: Option<Vec<String>> = items.iter().map(|v| v.as_str().map(str::to_owned)).collect();
+            match texts {
+                Some(t) if !t.is_empty() => (None, None, t),
+                _ => return Err(bad(&key, cond, expected)),
+            }
+        }
+        Value::Table(t) => {
+            only_keys(t, &format!("{key}."), &["min", "max"])?;
+            let min = t.get("min").map(|v| number(&format!("{key}.min"), v)).transpose()?;
+            let max = t.get("max").map(|v| number(&format!("{key}.max"), v)).transpose()?;
+            if min.is_none() && max.is_none() {
+                return Err(bad(&key, cond, "a table with `min`, `max` or both"));
+            }
+            if let (Some(lo), Some(hi)) = (min, max) {
+                if lo > hi {
+                    return Err(bad(&format!("{key}.max"), &Value::Float(hi), format!("at least `min` = {lo}")));
+                }
+            }
+            (min, max, Vec::new())
+        }
+        _ => return Err(bad(&key, cond, expected)),
+    };
+    Ok(Condition { metric: metric.to_owned(), min, max, one_of })
 }
 
 /// One `[[dispersion]]` entry before it is checked against the scenario.
@@ -57,6 +112,9 @@ pub(super) struct CampaignFile {
     pub success: Vec<Condition>,
     /// Dispersions, in file order.
     pub dispersions: Vec<RawDispersion>,
+    /// The file's content in canonical TOML (keys sorted, no comments or layout): what the
+    /// campaign identity hashes.
+    pub canonical: String,
 }
 
 /// A TOML value on one short line.
@@ -156,20 +214,7 @@ pub(super) fn parse(text: &str) -> Result<CampaignFile, CampaignError> {
     let mut success = Vec::new();
     if let Some(v) = c.get("success") {
         for (metric, cond) in table("campaign.success", v)? {
-            let key = format!("campaign.success.{metric}");
-            let t = table(&key, cond)?;
-            only_keys(t, &format!("{key}."), &["min", "max"])?;
-            let min = t.get("min").map(|v| number(&format!("{key}.min"), v)).transpose()?;
-            let max = t.get("max").map(|v| number(&format!("{key}.max"), v)).transpose()?;
-            if min.is_none() && max.is_none() {
-                return Err(bad(&key, cond, "a table with `min`, `max` or both"));
-            }
-            if let (Some(lo), Some(hi)) = (min, max) {
-                if lo > hi {
-                    return Err(bad(&format!("{key}.max"), &Value::Float(hi), format!("at least `min` = {lo}")));
-                }
-            }
-            success.push(Condition { metric: metric.clone(), min, max });
+            success.push(condition(metric, cond)?);
         }
     }
     let mut dispersions = Vec::new();
@@ -185,5 +230,6 @@ pub(super) fn parse(text: &str) -> Result<CampaignFile, CampaignError> {
             dispersions.push(RawDispersion { prefix, key, distribution, table: t.clone() });
         }
     }
-    Ok(CampaignFile { name, scenario, runs, seed, success, dispersions })
+    let canonical = toml::to_string(&root).unwrap_or_default();
+    Ok(CampaignFile { name, scenario, runs, seed, success, dispersions, canonical })
 }

@@ -4,10 +4,13 @@
 //! [`Campaign::run_one`] flies one run into a [`RunRow`]; [`local`] runs them all on this
 //! machine's cores into `runs.parquet`, `summary.json` and `report.html`.
 
+mod directory;
 mod dispersion;
 mod error;
 mod file;
+mod identity;
 pub mod local;
+mod part;
 mod report;
 mod sampling;
 pub mod stats;
@@ -17,12 +20,15 @@ use std::time::Instant;
 
 use toml::Table;
 
+pub use directory::{CampaignDir, Outcome, LOCK_FILE, PARTS_DIR, REPORT_FILE, RUNS_FILE, SUMMARY_FILE};
 pub use dispersion::{Dispersion, Distribution, DISTRIBUTION_NAMES};
 pub use error::CampaignError;
 pub use file::{Condition, MAX_CAMPAIGN_BYTES, MAX_RUNS};
+pub use identity::{campaign_identity, RowDigest, CHECKSUM_KEY, IDENTITY_KEY};
+pub use part::encode_part;
 pub use sampling::{normal_cdf, normal_quantile};
 
-use crate::mission::{Metrics, Mission, MissionError, Scenario, Summary};
+use crate::mission::{Mission, MissionError, RunObserver, Scenario, StepSample, Summary};
 pub use crate::table::{Column, ColumnType, Value};
 
 /// How a run ended.
@@ -81,22 +87,63 @@ pub struct Campaign {
     seed: u64,
     /// The campaign file, when read from one (for the `--materialize` commands of the report).
     file: Option<PathBuf>,
+    /// The scenario file, when the campaign names one (not a built-in scenario).
+    scenario_file: Option<PathBuf>,
     /// The nominal scenario as a TOML table.
     nominal: Table,
     /// The dispersions, in file order (their draw order).
     dispersions: Vec<Dispersion>,
     /// Success conditions.
     success: Vec<Condition>,
-    /// The numeric summary metrics, in row order.
+    /// The numeric summary metrics (numbers and booleans), in row order.
     metrics: Vec<String>,
+    /// The text summary metrics, in row order after the numeric ones.
+    text_metrics: Vec<String>,
+    /// [`campaign_identity`] of the file and its resolved scenario.
+    identity: String,
 }
 
-/// The numeric metrics of a summary, in its serialisation order.
-fn summary_metrics(summary: &Summary) -> Vec<(String, f64)> {
-    match serde_json::to_value(summary) {
-        Ok(serde_json::Value::Object(map)) => map.into_iter().filter_map(|(k, v)| v.as_f64().map(|x| (k, x))).collect(),
-        _ => Vec::new(),
+/// The fields of a summary as table values, in its serialisation order: numbers as floats,
+/// booleans as 1 or 0, absent values (`null`) as NaN, text as strings.
+fn summary_fields(summary: &Summary) -> Vec<(String, Value)> {
+    let Ok(serde_json::Value::Object(map)) = serde_json::to_value(summary) else { return Vec::new() };
+    map.into_iter()
+        .filter_map(|(k, v)| {
+            let value = match v {
+                serde_json::Value::Number(x) => Value::F64(x.as_f64().unwrap_or(f64::NAN)),
+                serde_json::Value::Bool(b) => Value::F64(f64::from(u8::from(b))),
+                serde_json::Value::Null => Value::F64(f64::NAN),
+                serde_json::Value::String(s) => Value::Str(s),
+                _ => return None,
+            };
+            Some((k, value))
+        })
+        .collect()
+}
+
+/// Stops a run when `stop` returns true (polled before every step).
+struct StopPoll<'a>(&'a dyn Fn() -> bool);
+
+impl RunObserver for StopPoll<'_> {
+    /// An error (`Stopped`) as soon as a stop is requested.
+    fn step(&mut self, _k: usize, _steps: usize, _t: f64) -> Result<(), MissionError> {
+        if (self.0)() {
+            return Err(MissionError::Stopped { by: "a stop request".into() });
+        }
+        Ok(())
     }
+
+    /// Samples are not needed.
+    fn sample(&mut self, _sample: &StepSample) -> Result<(), MissionError> {
+        Ok(())
+    }
+}
+
+/// Flies `scenario` as a campaign run: the limits of `cfsr run` (steps, log size) apply.
+fn fly(scenario: &Scenario, stop: &dyn Fn() -> bool) -> Result<Summary, MissionError> {
+    let mission = Mission::new(scenario)?;
+    crate::mission::check_run_size(&mission.scenario, mission.model())?;
+    mission.run_observed(None, None, &mut StopPoll(stop)).map(|(s, _)| s)
 }
 
 impl Campaign {
@@ -117,30 +164,13 @@ impl Campaign {
     pub fn from_toml_str(text: &str, base_dir: &Path) -> Result<Campaign, CampaignError> {
         let f = file::parse(text)?;
         let scenario_err = |source| CampaignError::Scenario { key: "campaign.scenario".into(), source };
-        let scenario = match Scenario::built_in(&f.scenario) {
-            Some(built_in) => built_in,
-            None => Scenario::from_file(&base_dir.join(&f.scenario)).map_err(scenario_err)?,
-        };
-        let mission = Mission::new(&scenario).map_err(|e| match e {
-            MissionError::Scenario(source) => scenario_err(source),
-            other => CampaignError::BadValue {
-                key: "campaign.scenario".into(),
-                value: format!("\"{}\"", f.scenario),
-                expected: format!("a scenario that can be flown ({other})"),
-            },
-        })?;
-        let (summary, _) = Metrics::new(mission.model(), &scenario.mode.initial, scenario.propulsion.isp)
-            .finish(&scenario, crate::sim::Stop::Duration);
-        let metrics: Vec<String> = summary_metrics(&summary).into_iter().map(|(k, _)| k).collect();
-        for c in &f.success {
-            if !metrics.contains(&c.metric) {
-                return Err(CampaignError::BadValue {
-                    key: format!("campaign.success.{}", c.metric),
-                    value: format!("\"{}\"", c.metric),
-                    expected: format!("a metric of `cfsr run --summary`: {}", metrics.join(", ")),
-                });
+        let (scenario, scenario_file) = match Scenario::built_in(&f.scenario) {
+            Some(built_in) => (built_in, None),
+            None => {
+                let path = base_dir.join(&f.scenario);
+                (Scenario::from_file(&path).map_err(scenario_err)?, Some(path))
             }
-        }
+        };
         let nominal = Table::try_from(&scenario).map_err(|e| CampaignError::BadValue {
             key: "campaign.scenario".into(),
             value: format!("\"{}\"", f.scenario),
@@ -157,18 +187,56 @@ impl Campaign {
             }
             dispersions.push(Dispersion::resolve(raw, &nominal)?);
         }
-        let c = Campaign {
+        let identity = campaign_identity(&f.canonical, &toml::to_string(&nominal).unwrap_or_default());
+        let mut c = Campaign {
             name: f.name,
             runs: f.runs,
             seed: f.seed,
             file: None,
+            scenario_file,
             nominal,
             dispersions,
             success: f.success,
-            metrics,
+            metrics: Vec::new(),
+            text_metrics: Vec::new(),
+            identity,
         };
-        // Run 0's scenario must be valid: a dispersion of a key into a wrong type shows now.
-        c.materialize(0)?;
+        // Run 0 is prepared now: a dispersion of a key into a wrong type or onto a body the
+        // robot lacks, or a run over the limits, shows at load. The nominal scenario flown
+        // for one step names the metrics (a free target's capture metrics included).
+        let (run0, _) = c.scenario_of(0, &c.sample(0))?;
+        let run0_err = |source| CampaignError::Mission { key: c.run_key(0), source };
+        let mission0 = Mission::new(&run0).map_err(run0_err)?;
+        crate::mission::check_run_size(&mission0.scenario, mission0.model()).map_err(run0_err)?;
+        let nominal_err = |source| CampaignError::Mission { key: "campaign.scenario".into(), source };
+        let mut trial = Mission::new(&scenario).map_err(nominal_err)?;
+        trial.scenario.simulation.duration = trial.scenario.simulation.dt;
+        let summary = trial.run_observed(None, None, &mut StopPoll(&|| false)).map_err(nominal_err)?.0;
+        for (name, value) in summary_fields(&summary) {
+            match value {
+                Value::Str(_) => c.text_metrics.push(name),
+                _ => c.metrics.push(name),
+            }
+        }
+        for cond in &c.success {
+            let numeric = c.metrics.contains(&cond.metric);
+            let text = c.text_metrics.contains(&cond.metric);
+            if (!numeric && !text) || (text != cond.is_text()) {
+                let all: Vec<&str> = c.metrics.iter().chain(&c.text_metrics).map(String::as_str).collect();
+                return Err(CampaignError::BadValue {
+                    key: format!("campaign.success.{}", cond.metric),
+                    value: format!("\"{}\"", cond.metric),
+                    expected: if numeric || text {
+                        format!(
+                            "a condition of the metric's kind ({})",
+                            if text { "a string or strings" } else { "`{ min, max }` or a boolean" }
+                        )
+                    } else {
+                        format!("a metric of `cfsr run --summary`: {}", all.join(", "))
+                    },
+                });
+            }
+        }
         Ok(c)
     }
 
@@ -192,6 +260,13 @@ impl Campaign {
         self.file.as_deref()
     }
 
+    /// The files the campaign reads: its file, its scenario file and the scenario's robot
+    /// URDF, those that apply. No output may be one of them.
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        let urdf = self.nominal.get("robot").and_then(|r| r.get("urdf")).and_then(|u| u.as_str()).map(PathBuf::from);
+        self.file.iter().cloned().chain(self.scenario_file.iter().cloned()).chain(urdf).collect()
+    }
+
     /// The dispersions, in draw order.
     pub fn dispersions(&self) -> &[Dispersion] {
         &self.dispersions
@@ -202,9 +277,21 @@ impl Campaign {
         &self.success
     }
 
-    /// The summary metric names (columns after the dispersed values).
+    /// The numeric summary metric names (columns after the dispersed values; booleans are
+    /// 1 or 0, an absent value NaN).
     pub fn metrics(&self) -> &[String] {
         &self.metrics
+    }
+
+    /// The text summary metric names (the last columns).
+    pub fn text_metrics(&self) -> &[String] {
+        &self.text_metrics
+    }
+
+    /// The campaign identity (hex SHA-256 of the cfsr version, the campaign's content and
+    /// its resolved scenario): written into every table and the summary of its directory.
+    pub fn identity(&self) -> &str {
+        &self.identity
     }
 
     /// The dispersed value columns (`key`, or `key[0]`, `key[1]`, … for arrays).
@@ -213,12 +300,13 @@ impl Campaign {
     }
 
     /// Every column in row order: `run`, `seed`, `status`, `error`, `success`, `wall_s`,
-    /// the dispersed values, the summary metrics.
+    /// the dispersed values, the numeric summary metrics, the text summary metrics.
     pub fn columns(&self) -> Vec<Column> {
         let fixed = FIXED_COLUMNS.iter().map(|(n, t)| Column::new(*n, *t));
         let dispersed = self.dispersed_columns().into_iter().map(|n| Column::new(n, ColumnType::F64));
         let metrics = self.metrics.iter().map(|n| Column::new(n.clone(), ColumnType::F64));
-        fixed.chain(dispersed).chain(metrics).collect()
+        let texts = self.text_metrics.iter().map(|n| Column::new(n.clone(), ColumnType::Str));
+        fixed.chain(dispersed).chain(metrics).chain(texts).collect()
     }
 
     /// The dispersed values of run `index` (aligned with [`Campaign::dispersed_columns`]),
@@ -250,15 +338,24 @@ impl Campaign {
         )
     }
 
+    /// The campaign keys responsible for run `index`'s scenario: its dispersions, or the
+    /// nominal scenario when nothing is dispersed.
+    fn run_key(&self, index: u64) -> String {
+        if self.dispersions.is_empty() {
+            return "campaign.scenario".into();
+        }
+        let keys = self.dispersions.iter().map(|d| d.key.as_str()).collect::<Vec<_>>().join("`, `");
+        format!("dispersion ({keys}) of run {index}")
+    }
+
     /// Run `index`'s validated scenario and its TOML text.
     fn scenario_of(&self, index: u64, values: &[f64]) -> Result<(Scenario, String), CampaignError> {
         if index >= self.runs {
             return Err(CampaignError::RunIndex { index, runs: self.runs });
         }
         let text = self.scenario_text(index, values);
-        let keys = self.dispersions.iter().map(|d| d.key.as_str()).collect::<Vec<_>>().join("`, `");
         let scenario = Scenario::from_toml(&text, None)
-            .map_err(|source| CampaignError::Scenario { key: format!("dispersion ({keys}) of run {index}"), source })?;
+            .map_err(|source| CampaignError::Scenario { key: self.run_key(index), source })?;
         Ok((scenario, text))
     }
 
@@ -267,37 +364,50 @@ impl Campaign {
         self.scenario_of(index, &self.sample(index)).map(|(_, text)| text)
     }
 
-    /// Flies run `index` (never fails: a run that cannot be prepared is `failed`, one that
-    /// diverges `diverged`, with the error text; metrics of a run without a summary are NaN).
-    pub fn run_one(&self, index: u64) -> RunRow {
+    /// Flies run `index`, polling `stop` before every step: `None` when it was stopped (its
+    /// row is not written), else its row. A run that cannot be prepared or is over the limits
+    /// of `cfsr run` is `failed`, one that diverges `diverged`, with the error text; the
+    /// metrics of a run without a summary are NaN (text metrics empty).
+    pub fn run_one(&self, index: u64, stop: &dyn Fn() -> bool) -> Option<RunRow> {
         let start = Instant::now();
         let dispersed = self.sample(index);
         let flown = self.scenario_of(index, &dispersed).map_err(|e| (RunStatus::Failed, e.to_string())).and_then(
             |(scenario, _)| {
-                let mission = Mission::new(&scenario).map_err(|e| (RunStatus::Failed, e.to_string()))?;
-                mission.run(None, &mut |_| Ok(())).map(|(s, _)| s).map_err(|e| match e {
+                fly(&scenario, stop).map_err(|e| match e {
                     MissionError::Diverged { .. } => (RunStatus::Diverged, e.to_string()),
                     other => (RunStatus::Failed, other.to_string()),
                 })
             },
         );
-        let (status, error, metrics) = match flown {
+        if stop() {
+            return None;
+        }
+        let (status, error, fields) = match flown {
             Ok(summary) => {
-                let metrics: Vec<f64> = summary_metrics(&summary).into_iter().map(|(_, x)| x).collect();
+                let fields = summary_fields(&summary);
                 if summary.stop == crate::sim::Stop::NonFinite.name() {
                     let text = format!("the state became non-finite at t = {} s", summary.duration_s);
-                    (RunStatus::Diverged, text, metrics)
+                    (RunStatus::Diverged, text, fields)
                 } else {
-                    (RunStatus::Ok, String::new(), metrics)
+                    (RunStatus::Ok, String::new(), fields)
                 }
             }
-            Err((status, error)) => (status, error, vec![f64::NAN; self.metrics.len()]),
+            Err((status, error)) => (status, error, Vec::new()),
         };
+        let field =
+            |name: &String, absent: Value| fields.iter().find(|(k, _)| k == name).map_or(absent, |(_, v)| v.clone());
+        let metrics: Vec<Value> = self.metrics.iter().map(|n| field(n, Value::F64(f64::NAN))).collect();
+        let texts: Vec<Value> = self.text_metrics.iter().map(|n| field(n, Value::Str(String::new()))).collect();
         let success = status == RunStatus::Ok
-            && self
-                .success
-                .iter()
-                .all(|c| self.metrics.iter().position(|m| *m == c.metric).is_some_and(|k| c.holds(metrics[k])));
+            && self.success.iter().all(|c| {
+                let value = self
+                    .metrics
+                    .iter()
+                    .zip(&metrics)
+                    .chain(self.text_metrics.iter().zip(&texts))
+                    .find(|(m, _)| **m == c.metric);
+                value.is_some_and(|(_, v)| c.holds(v))
+            });
         let mut values = vec![
             Value::U64(index),
             Value::U64(self.seed),
@@ -307,7 +417,8 @@ impl Campaign {
             Value::F64(start.elapsed().as_secs_f64()),
         ];
         values.extend(dispersed.into_iter().map(Value::F64));
-        values.extend(metrics.into_iter().map(Value::F64));
-        RunRow { values, index, status, success }
+        values.extend(metrics);
+        values.extend(texts);
+        Some(RunRow { values, index, status, success })
     }
 }

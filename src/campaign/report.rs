@@ -30,6 +30,8 @@ pub struct Collected {
     pub dispersed: Vec<Vec<f64>>,
     /// Metrics, per metric.
     pub metrics: Vec<Vec<f64>>,
+    /// Text metrics: the number of runs per value, per metric.
+    pub texts: Vec<std::collections::BTreeMap<String, u64>>,
     /// The first failed or diverged runs and their errors.
     pub errors: Vec<(u64, String)>,
 }
@@ -43,6 +45,7 @@ impl Collected {
             success: Vec::new(),
             dispersed: vec![Vec::new(); campaign.dispersed_columns().len()],
             metrics: vec![Vec::new(); campaign.metrics().len()],
+            texts: vec![std::collections::BTreeMap::new(); campaign.text_metrics().len()],
             errors: Vec::new(),
         }
     }
@@ -76,6 +79,12 @@ impl Collected {
         let m0 = d0 + self.dispersed.len();
         for (k, col) in self.metrics.iter_mut().enumerate() {
             col.push(f(m0 + k));
+        }
+        let t0 = m0 + self.metrics.len();
+        for (k, counts) in self.texts.iter_mut().enumerate() {
+            if let Some(Value::Str(s)) = row.get(t0 + k) {
+                *counts.entry(s.clone()).or_insert(0) += 1;
+            }
         }
     }
 }

@@ -17,9 +17,9 @@ pub struct CampaignArgs {
     /// Output directory for runs.parquet, summary.json and report.html.
     #[arg(long, default_value = "campaign_out")]
     out: PathBuf,
-    /// Worker threads (default: every core).
-    #[arg(long)]
-    workers: Option<usize>,
+    /// Worker threads, 1 to 4096 (default: every core).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=local::MAX_WORKERS as u64))]
+    workers: Option<u64>,
     /// Keep the runs already in the output directory and run only the others.
     #[arg(long)]
     resume: bool,
@@ -78,15 +78,16 @@ pub fn campaign(args: CampaignArgs) -> Result<(), CliError> {
     if let Some(index) = args.materialize {
         return emit(&campaign.materialize(index).map_err(|e| e.to_string())?);
     }
-    let files = [local::RUNS_FILE, local::SUMMARY_FILE, local::REPORT_FILE].map(|f| args.out.join(f));
-    let roles = ["runs.parquet", "summary.json", "report.html"];
+    let files = [local::RUNS_FILE, local::SUMMARY_FILE, local::REPORT_FILE, crate::campaign::LOCK_FILE]
+        .map(|f| args.out.join(f));
+    let roles = ["runs.parquet", "summary.json", "report.html", "the campaign lock"];
     let outputs: Vec<paths::Named> = roles.iter().zip(&files).map(|(role, path)| paths::Named { role, path }).collect();
-    let inputs = [paths::Named { role: "the campaign file", path: &args.file }];
+    let read = campaign.inputs();
+    let inputs: Vec<paths::Named> =
+        read.iter().map(|path| paths::Named { role: "an input of the campaign", path }).collect();
     paths::check_outputs(&inputs, &outputs)?;
-    let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if workers == 0 {
-        return Err(CliError::Failed("--workers must be at least 1".into()));
-    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get()).min(local::MAX_WORKERS);
+    let workers = args.workers.map_or(cores, |w| w as usize);
     signals::install()?;
     let options = LocalOptions { out_dir: args.out.clone(), workers, resume: args.resume };
     let now = Instant::now();

@@ -112,8 +112,13 @@ impl<W: Write + Send> TableWriter<W> {
 
     /// Writes the remaining rows and the file footer; returns the sink.
     pub fn finish(self) -> Result<W, TableError> {
+        self.finish_with_metadata(&[])
+    }
+
+    /// [`TableWriter::finish`] with key-value `metadata` in the Parquet footer (ignored by CSV).
+    pub fn finish_with_metadata(self, metadata: &[(String, String)]) -> Result<W, TableError> {
         match self.sink {
-            Sink::Parquet(p) => p.finish(),
+            Sink::Parquet(p) => p.finish(metadata),
             Sink::Csv(c) => c.finish(),
         }
     }
@@ -161,9 +166,14 @@ impl TableFile {
     }
 
     /// Completes the file and renames it to its final path.
-    pub fn finish(mut self) -> Result<(), TableError> {
+    pub fn finish(self) -> Result<(), TableError> {
+        self.finish_with_metadata(&[])
+    }
+
+    /// [`TableFile::finish`] with key-value `metadata` in the Parquet footer.
+    pub fn finish_with_metadata(mut self, metadata: &[(String, String)]) -> Result<(), TableError> {
         let Some(writer) = self.writer.take() else { return Ok(()) };
-        let file = writer.finish()?;
+        let file = writer.finish_with_metadata(metadata)?;
         output_file::commit(file, &self.partial, &self.path)?;
         Ok(())
     }

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use parquet::basic::{Compression, IntType, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::Type;
@@ -138,9 +139,12 @@ impl<W: Write + Send> ParquetSink<W> {
         Ok(())
     }
 
-    /// Writes the last row group and the footer; returns the sink.
-    pub(super) fn finish(mut self) -> Result<W, TableError> {
+    /// Writes the last row group and the footer with the key-value `metadata`; returns the sink.
+    pub(super) fn finish(mut self, metadata: &[(String, String)]) -> Result<W, TableError> {
         self.flush_row_group()?;
+        for (key, value) in metadata {
+            self.writer.append_key_value_metadata(KeyValue::new(key.clone(), value.clone()));
+        }
         Ok(self.writer.into_inner()?)
     }
 }

@@ -15,6 +15,8 @@ use super::{Column, ColumnType, TableError, Value};
 pub struct ParquetRows {
     /// The file's columns.
     columns: Vec<Column>,
+    /// The footer's key-value metadata.
+    metadata: Vec<(String, String)>,
     /// The record iterator.
     rows: RowIter<'static>,
 }
@@ -41,14 +43,25 @@ pub fn read_parquet(path: &Path) -> Result<ParquetRows, TableError> {
             Ok(Column::new(c.name(), ty))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let metadata = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| kv.iter().map(|e| (e.key.clone(), e.value.clone().unwrap_or_default())).collect())
+        .unwrap_or_default();
     let rows = RowIter::from_file_into(Box::new(reader));
-    Ok(ParquetRows { columns, rows })
+    Ok(ParquetRows { columns, metadata, rows })
 }
 
 impl ParquetRows {
     /// The file's columns, in row order.
     pub fn columns(&self) -> &[Column] {
         &self.columns
+    }
+
+    /// The value of `key` in the footer's key-value metadata.
+    pub fn metadata(&self, key: &str) -> Option<&str> {
+        self.metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
     }
 }
 

@@ -7,3 +7,4 @@ mod errors;
 mod run;
 mod stats;
 mod table;
+mod trust;

@@ -44,11 +44,11 @@ fn materialized_run_reproduces_the_row_bit_for_bit_and_divergence_is_recorded() 
     let (file, c) = tiny();
     let dir = crate::table::tempdir("materialize");
     let columns = c.columns();
-    let first_metric = columns.len() - c.metrics().len();
+    let first_metric = columns.len() - c.metrics().len() - c.text_metrics().len();
     let far = columns.iter().position(|col| col.name == "base.start_position[0]").unwrap();
     let (mut ok, mut diverged) = (0, 0);
     for i in 0..c.runs() {
-        let row = c.run_one(i);
+        let row = c.run_one(i, &|| false).unwrap();
         assert_eq!(row.values.len(), columns.len());
         assert_eq!(row.values[0], Value::U64(i));
         let Value::F64(x0) = row.values[far] else { panic!() };
@@ -102,7 +102,7 @@ fn cli_writes_rows_in_run_order_and_resume_keeps_them() {
     let rows: Vec<Vec<Value>> = rows.map(Result::unwrap).collect();
     assert_eq!(rows.len() as u64, c.runs());
     for (i, row) in rows.iter().enumerate() {
-        let want = c.run_one(i as u64).values;
+        let want = c.run_one(i as u64, &|| false).unwrap().values;
         // Every column but wall_s (5) is deterministic.
         for (k, (a, b)) in row.iter().zip(&want).enumerate() {
             if k != 5 {

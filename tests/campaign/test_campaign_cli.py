@@ -146,3 +146,58 @@ def test_memory_stays_flat_in_runs(tmp_path):
     # Rows are streamed; only the statistics keep 8 bytes per run and numeric column (~45
     # columns: 3.6 MB for 10^4 runs). Holding the rows themselves would cost far more.
     assert b - a < 8 * 1024, f"peak RSS {a} KiB for 10^3 runs, {b} KiB for 10^4"
+
+
+def long_campaign(tmp: Path, runs: int, duration: float) -> Path:
+    """A campaign of `runs` runs of the tiny scenario flown for `duration` s (0.05 s steps)."""
+    scenario = (DATA / "tiny.toml").read_text().replace("duration = 2.0", f"duration = {duration}")
+    (tmp / "long.toml").write_text(scenario)
+    text = (DATA / "tiny_campaign.toml").read_text().replace("runs = 8", f"runs = {runs}")
+    path = tmp / "long_campaign.toml"
+    path.write_text(text.replace('scenario = "tiny.toml"', 'scenario = "long.toml"'))
+    return path
+
+
+def wait_for_lock(out: Path, timeout: float = 30.0) -> str:
+    """The lock file's text once a writer has taken it."""
+    lock = out / ".cfsr-campaign.lock"
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if lock.exists() and lock.read_text().startswith("pid "):
+            return lock.read_text()
+        time.sleep(0.05)
+    raise AssertionError("no campaign took the lock")
+
+
+def test_a_second_campaign_into_a_locked_directory_is_refused_and_sigterm_stops_a_long_run(tmp_path):
+    # Runs of 4 * 10^5 steps: SIGTERM must reach the run in flight, not wait for its end.
+    path = long_campaign(tmp_path, 3, 20_000.0)
+    out = tmp_path / "out"
+    first = subprocess.Popen([CFSR, "campaign", path, "--out", out, "--workers", "1", "--quiet"], stderr=subprocess.PIPE, text=True)
+    holder = wait_for_lock(out)
+    assert holder == f"pid {first.pid}"
+    other = campaign_file(tmp_path, 4)
+    start = time.monotonic()
+    second = subprocess.run([CFSR, "campaign", other, "--out", out, "--quiet"], capture_output=True, text=True, timeout=60)
+    assert time.monotonic() - start < 5.0
+    assert second.returncode == 1 and "is being written by another campaign" in second.stderr, second.stderr
+    assert f"pid {first.pid}" in second.stderr
+    time.sleep(1.0)
+    assert first.poll() is None, "the first run should still be flying"
+    start = time.monotonic()
+    first.send_signal(signal.SIGTERM)
+    _, err = first.communicate(timeout=60)
+    assert time.monotonic() - start < 3.0, "SIGTERM waited for the run in flight"
+    assert first.returncode == 143, err
+    assert json.loads((out / "summary.json").read_text())["runs"] == 0
+    # The lock died with its holder: the next campaign takes the directory over.
+    done = subprocess.run([CFSR, "campaign", other, "--out", out, "--quiet"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+
+
+def test_out_of_range_workers_are_usage_errors(tmp_path):
+    path = campaign_file(tmp_path, 2)
+    for workers in ["0", "4097", "18446744073709551615", "99999999999999999999999"]:
+        done = subprocess.run([CFSR, "campaign", path, "--out", tmp_path / "w", "--workers", workers], capture_output=True, text=True)
+        assert done.returncode == 2, (workers, done.stderr)
+        assert "--workers" in done.stderr and "panicked" not in done.stderr, done.stderr

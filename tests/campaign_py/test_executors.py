@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -190,3 +191,77 @@ def test_example_campaign_on_dask_equals_the_cli_rows(client, tmp_path):
     on_dask = cfsr.campaign.run(example, client=client, out=tmp_path / "dask")
     assert_same_rows(rows, on_dask)
     assert_same_rows(rows, pq.read_table(tmp_path / "dask" / "runs.parquet").to_pandas())
+
+
+def test_python_parts_are_the_cli_format_and_resume_flies_only_the_rest(reference, tmp_path):
+    """A Python campaign stopped after its first chunk leaves a part that `cfsr campaign
+    --resume` reads (one format, one writer): the CLI flies only the other runs, and the
+    table equals the uninterrupted one."""
+    path, expected, _ = reference
+    out = tmp_path / "stopped"
+
+    def stop_after_first_chunk(done, runs):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        cfsr.campaign.run(path, workers=1, chunk=4, out=out, progress=stop_after_first_chunk)
+    parts = sorted((out / ".runs.parts").glob("part-*.parquet"))
+    assert len(parts) == 1
+    footer = pq.read_metadata(parts[0]).metadata
+    assert footer[b"cfsr.campaign.identity"].decode() == json.loads((reference[2] / "summary.json").read_text())["identity"]
+    done = cli(["campaign", str(path), "--out", str(out), "--resume", "--workers", "2"])
+    assert done.returncode == 0, done.stderr
+    assert f"/ {RUNS - 4} runs" in done.stderr and "(4 already written)" in done.stderr, done.stderr
+    assert_same_rows(pq.read_table(out / "runs.parquet").to_pandas(), expected)
+    assert not (out / ".runs.parts").exists()
+    # Python resumes a directory the same way, flying nothing when every run is written.
+    flown = []
+    rows = cfsr.campaign.run(path, workers=2, out=out, resume=True, progress=lambda d, n: flown.append(d))
+    assert flown == [] and len(rows) == RUNS
+    assert_same_rows(rows, expected)
+
+
+def test_python_refuses_a_locked_directory_and_another_campaigns_resume(reference, tmp_path):
+    path, _, _ = reference
+    out = tmp_path / "locked"
+    plan = cfsr.campaign.Campaign(path)
+    holder = cfsr._cfsr.CampaignOutput(plan.text, plan.base_dir, str(out))
+    with pytest.raises(ValueError, match=f"being written by another campaign \\(pid {os.getpid()}\\)"):
+        cfsr.campaign.run(path, workers=1, out=out)
+    done = cli(["campaign", str(path), "--out", str(out)])
+    assert done.returncode == 1 and f"pid {os.getpid()}" in done.stderr, done.stderr
+    holder.finish()
+    other = write_campaign(tmp_path / "other", 4, seed=12)
+    with pytest.raises(ValueError, match="belongs to campaign identity"):
+        cfsr.campaign.run(other, workers=1, out=out, resume=True)
+
+
+def test_python_arguments_are_checked_before_anything_runs(reference, tmp_path):
+    path, _, _ = reference
+    slow = write_campaign(tmp_path / "slow", 4, duration_s=600.0)
+    for kwargs, error, text in [
+        ({"progress": 5}, TypeError, "progress"),
+        ({"client": 42}, TypeError, "client"),
+        ({"chunk": 0}, ValueError, "chunk"),
+        ({"resume": True}, ValueError, "resume"),
+    ]:
+        start = time.monotonic()
+        with pytest.raises(error, match=text):
+            cfsr.campaign.run(slow, workers=1, **kwargs)
+        assert time.monotonic() - start < 5.0, kwargs
+    with pytest.raises(TypeError, match="dict"):
+        cfsr.campaign.run({"campaign": {"runs": 2}})
+    start = time.monotonic()
+    done = subprocess.run(
+        [sys.executable, "-m", "cfsr", "campaign", str(path), "--scheduler", "tcp://127.0.0.1:1", "--chunk", "0"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 2 and "--chunk" in done.stderr, done.stderr
+    assert time.monotonic() - start < 10.0
+
+
+def test_a_scheduler_address_is_accepted_as_the_client(reference, cluster):
+    path, expected, _ = reference
+    assert_same_rows(cfsr.campaign.run(path, client=cluster.scheduler_address, chunk=6), expected)

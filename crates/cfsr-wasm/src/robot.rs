@@ -270,7 +270,7 @@ impl Robot {
     #[allow(non_snake_case)]
     pub fn forward_dynamics_batch(&mut self, Q: &[f64], V: &[f64], TAU: &[f64]) -> Result<Vec<f64>, JsError> {
         let (nq, nv) = (self.model.nq(), self.model.nv());
-        if Q.len() % nq != 0 {
+        if !Q.len().is_multiple_of(nq) {
             return Err(JsError::new(&format!("`Q` has length {}, not a multiple of nq = {nq}", Q.len())));
         }
         let n = Q.len() / nq;

@@ -18,6 +18,17 @@ def _wants_dask(argv: List[str]) -> bool:
     return argv[:1] == ["campaign"] and any(a == "--scheduler" or a.startswith("--scheduler=") for a in argv[1:])
 
 
+def _positive(text: str) -> int:
+    """A whole number of at least 1 (an argparse type: a usage error otherwise)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {value}")
+    return value
+
+
 def _campaign_on_dask(argv: List[str]) -> int:
     """``cfsr campaign FILE --scheduler ADDRESS``: runs the campaign on the Dask cluster at
     ADDRESS, writes ``--out`` like the local executor and prints one line of results. Exit
@@ -29,7 +40,7 @@ def _campaign_on_dask(argv: List[str]) -> int:
     parser.add_argument("file", help="campaign file (TOML)")
     parser.add_argument("--scheduler", required=True, help="Dask scheduler address, e.g. tcp://head:8786")
     parser.add_argument("--out", help="directory for runs.parquet, summary.json and report.html")
-    parser.add_argument("--chunk", type=int, help="runs per Dask task (default: cfsr.campaign.default_chunk)")
+    parser.add_argument("--chunk", type=_positive, help="runs per Dask task (default: cfsr.campaign.default_chunk)")
     args = parser.parse_args(argv)
     try:
         from dask.distributed import Client

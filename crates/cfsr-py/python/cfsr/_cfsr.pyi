@@ -21,9 +21,8 @@ __all__ = [
     "campaign_runs",
     "campaign_columns",
     "campaign_materialize",
-    "campaign_chunk",
-    "campaign_finish",
-    "CAMPAIGN_PARTS_DIR",
+    "campaign_part",
+    "CampaignOutput",
 ]
 
 EARTH_MU: float
@@ -383,13 +382,27 @@ def campaign_columns(text: str, base_dir: str) -> List[Tuple[str, str]]:
 def campaign_materialize(text: str, base_dir: str, index: int) -> str:
     """The complete scenario TOML of run ``index``."""
 
-def campaign_chunk(text: str, base_dir: str, start: int, stop: int) -> Dict[str, Union[npt.NDArray[Any], List[str]]]:
-    """Runs ``[start, stop)`` with the GIL released; the rows by column (numpy arrays, or
-    lists of str for text columns)."""
+def campaign_part(text: str, base_dir: str, start: int, stop: int) -> bytes:
+    """Runs ``[start, stop)`` with the GIL released; its rows as a campaign part (Parquet
+    bytes with the campaign identity and the row checksum in the footer)."""
 
-def campaign_finish(text: str, base_dir: str, out_dir: Union[str, os.PathLike[str]], path: Optional[Union[str, os.PathLike[str]]] = None) -> Tuple[int, int]:
-    """Merges out_dir's checkpoint parts into runs.parquet in run order and writes
-    summary.json and report.html as ``cfsr campaign --out`` does; returns (rows, successes)."""
+class CampaignOutput:
+    """A campaign's output directory, locked from creation to ``finish``."""
 
-CAMPAIGN_PARTS_DIR: str
-"""The checkpoint folder of finished rows inside a campaign's output directory."""
+    def __init__(
+        self,
+        text: str,
+        base_dir: str,
+        out_dir: Union[str, os.PathLike[str]],
+        path: Optional[Union[str, os.PathLike[str]]] = None,
+        resume: bool = False,
+    ) -> None: ...
+    def is_written(self, index: int) -> bool:
+        """Whether run ``index`` is already written in the directory."""
+    def add_part(self, part: bytes) -> int:
+        """Stores a part of ``campaign_part`` (identity and checksum checked); its rows."""
+    def close(self) -> None:
+        """Releases the directory without finishing it (its parts stay for a resume)."""
+    def finish(self, interrupted: bool = False) -> Tuple[int, int]:
+        """Merges the parts into runs.parquet, writes summary.json and report.html and
+        releases the directory; returns (rows, successes)."""

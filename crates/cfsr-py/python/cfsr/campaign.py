@@ -34,9 +34,6 @@ MAX_DEFAULT_CHUNK = 16
 #: Chunks per worker at least by default, so that a slow or lost chunk does not idle the others.
 CHUNKS_PER_WORKER = 4
 
-#: The Arrow type of each column type of the Rust tables (``cfsr::table::ColumnType``).
-_ARROW_TYPES = {"f64": "float64", "i64": "int64", "u64": "uint64", "bool": "bool_", "str": "string"}
-
 
 class Campaign:
     """A campaign file or text, validated by the Rust core.
@@ -76,11 +73,14 @@ class Campaign:
         return [(s, min(s + chunk, self.runs)) for s in range(0, self.runs, chunk)]
 
 
-def run_chunk(text: str, base_dir: str, start: int, stop: int) -> Dict[str, Any]:
-    """Runs ``[start, stop)`` of the campaign ``text`` with the GIL released; returns its
-    columns (name -> numpy array, or list of str). A pure function of its arguments: the Dask
-    task of one chunk, recomputed as is on another worker if its worker is lost."""
-    return _cfsr.campaign_chunk(text, base_dir, start, stop)
+def run_chunk(text: str, base_dir: str, start: int, stop: int) -> bytes:
+    """Runs ``[start, stop)`` of the campaign ``text`` with the GIL released; returns its rows
+    as a campaign part: the bytes of a Parquet table (``runs.parquet``'s columns) with the
+    campaign identity and the row checksum in its footer, read with
+    ``pyarrow.parquet.read_table(pyarrow.BufferReader(part))``. A pure function of its
+    arguments: the Dask task of one chunk, recomputed as is on another worker if its worker is
+    lost; its bytes are stored unchanged in the output directory."""
+    return _cfsr.campaign_part(text, base_dir, start, stop)
 
 
 def default_chunk(runs: int, workers: int) -> int:
@@ -104,16 +104,19 @@ def _dask_workers(client: Any) -> int:
     return max(1, sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()))
 
 
-def _local_results(campaign: Campaign, ranges: List[Tuple[int, int]], workers: int) -> Iterator[Tuple[int, Dict[str, Any]]]:
+def _local_results(campaign: Campaign, ranges: List[Tuple[int, int]], workers: int) -> Iterator[Tuple[int, bytes]]:
     """Chunks on a thread pool of ``workers`` threads (each chunk releases the GIL), yielded as
-    they finish."""
-    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+    they finish; closing the generator cancels the chunks not started."""
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers)
+    try:
         futures = {pool.submit(run_chunk, campaign.text, campaign.base_dir, s, e): s for s, e in ranges}
         for future in concurrent.futures.as_completed(futures):
             yield futures[future], future.result()
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _dask_results(campaign: Campaign, ranges: List[Tuple[int, int]], client: Any) -> Iterator[Tuple[int, Dict[str, Any]]]:
+def _dask_results(campaign: Campaign, ranges: List[Tuple[int, int]], client: Any) -> Iterator[Tuple[int, bytes]]:
     """Chunks as Dask tasks on ``client``'s cluster, yielded as they finish. Each task is a
     pure function of (campaign text, base directory, start, stop) with a deterministic key,
     so the scheduler recomputes the chunk of a lost worker elsewhere and a chunk is never
@@ -133,45 +136,33 @@ def _dask_results(campaign: Campaign, ranges: List[Tuple[int, int]], client: Any
         future.release()
 
 
-class _PartWriter:
-    """Writes each finished chunk as a complete Parquet part file in the output directory's
-    checkpoint folder, the local executor's format: a campaign stopped half-way keeps every
-    finished chunk (``cfsr campaign FILE --out DIR --resume`` completes it), and the Rust code
-    merges the parts into ``runs.parquet`` in run order at the end."""
-
-    def __init__(self, out_dir: Path):
-        self.dir = out_dir / _cfsr.CAMPAIGN_PARTS_DIR
-        self.dir.mkdir(parents=True, exist_ok=True)
-        # A new campaign replaces the rows of an earlier one in the same directory.
-        for stale in self.dir.glob("part-*.parquet"):
-            stale.unlink()
-        (out_dir / "runs.parquet").unlink(missing_ok=True)
-        self.seq = 0
-
-    def add(self, table: Any) -> None:
-        """Writes one chunk's rows as the next part (complete, or not there at all)."""
-        import pyarrow.parquet as pq
-
-        name = f"part-{self.seq:08}.parquet"
-        partial = self.dir / f".{name}.partial"
-        pq.write_table(table, str(partial), compression="snappy")
-        os.replace(partial, self.dir / name)
-        self.seq += 1
+def _checked_campaign(campaign: Any) -> Campaign:
+    """``campaign`` as a ``Campaign``: a path, TOML text or a ``Campaign``; ``TypeError`` else."""
+    if isinstance(campaign, Campaign):
+        return campaign
+    if isinstance(campaign, (str, os.PathLike)):
+        return Campaign(campaign)
+    raise TypeError(
+        "`campaign` must be a campaign file path (str or os.PathLike), its TOML text (a str holding "
+        f"a newline) or a cfsr.campaign.Campaign, got {type(campaign).__name__}"
+    )
 
 
-def _schema(columns: List[Tuple[str, str]]) -> Any:
-    """The Arrow schema of the campaign's columns: required (non-null) fields, as the Rust
-    writer of ``cfsr campaign`` declares them."""
-    import pyarrow as pa
+def _checked_client(client: Any) -> Tuple[Any, bool]:
+    """The Dask client of ``client`` (``None``, a ``Client``, or a scheduler address such as
+    ``"tcp://head:8786"``, connected here) and whether it was connected here."""
+    if client is None:
+        return None, False
+    if isinstance(client, str):
+        from dask.distributed import Client
 
-    return pa.schema([pa.field(name, getattr(pa, _ARROW_TYPES[kind])(), nullable=False) for name, kind in columns])
-
-
-def _table(columns: List[Tuple[str, str]], chunk: Dict[str, Any], schema: Any) -> Any:
-    """The pyarrow table of one chunk's columns, in the campaign's column order."""
-    import pyarrow as pa
-
-    return pa.Table.from_arrays([pa.array(chunk[name], type=schema.field(name).type) for name, _ in columns], schema=schema)
+        return Client(client), True
+    if not (hasattr(client, "submit") and hasattr(client, "scheduler_info")):
+        raise TypeError(
+            "`client` must be None (threads here), a dask.distributed.Client or a scheduler "
+            f"address such as 'tcp://head:8786', got {type(client).__name__}"
+        )
+    return client, False
 
 
 def run(
@@ -181,17 +172,22 @@ def run(
     chunk: Optional[int] = None,
     workers: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
+    resume: bool = False,
 ) -> Any:
     """Runs every run of ``campaign`` and returns one row per run, in run order, as a
     ``pandas.DataFrame`` with the columns of ``runs.parquet`` (docs/campaigns.md).
 
     * ``campaign``: a campaign file path, its TOML text or a ``Campaign``;
-    * ``client``: a ``dask.distributed.Client``: every chunk is a Dask task on its cluster
-      (``LocalCluster``, ``SLURMCluster``, ``KubeCluster``, ...); None: threads on this
-      machine (``workers``, default all cores), each chunk with the GIL released;
-    * ``out``: a directory that receives ``runs.parquet`` (each chunk checkpointed as it
-      finishes, merged in run order at the end), ``summary.json`` and ``report.html``, as
-      ``cfsr campaign --out`` writes them (the same Rust code);
+    * ``client``: a ``dask.distributed.Client`` or a scheduler address (``"tcp://head:8786"``):
+      every chunk is a Dask task on its cluster (``LocalCluster``, ``SLURMCluster``,
+      ``KubeCluster``, ...); None: threads on this machine (``workers``, default all cores),
+      each chunk with the GIL released;
+    * ``out``: a directory, owned by this call (locked) until it returns: every chunk's part is
+      stored there as it finishes, checked, and merged in run order at the end into
+      ``runs.parquet``, ``summary.json`` and ``report.html`` by the code of
+      ``cfsr campaign --out``; the rows returned are then those of ``runs.parquet``;
+    * ``resume``: with ``out``, keep the runs of the same campaign already there and fly only
+      the chunks with a run missing (a directory of another campaign is refused);
     * ``chunk``: runs per chunk (default ``default_chunk(runs, workers)``);
     * ``progress``: called as ``progress(runs_done, runs)`` after each chunk.
 
@@ -199,39 +195,55 @@ def run(
     """
     import pandas as pd
     import pyarrow as pa
+    import pyarrow.parquet as pq
 
-    if not isinstance(campaign, Campaign):
-        campaign = Campaign(campaign)
+    if progress is not None and not callable(progress):
+        raise TypeError(f"`progress` must be callable as progress(runs_done, runs), got {type(progress).__name__}")
+    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1):
+        raise ValueError(f"`chunk` must be a whole number of at least 1, got {chunk!r}")
+    if resume and out is None:
+        raise ValueError("`resume` needs `out`, the directory to resume")
+    campaign = _checked_campaign(campaign)
     if client is None:
         n_workers = workers if workers is not None else _local_workers()
         if n_workers < 1:
             raise ValueError(f"`workers` must be at least 1, got {n_workers}")
     elif workers is not None:
         raise ValueError("`workers` is for the local executor; a Dask cluster sets its own")
-    else:
-        n_workers = _dask_workers(client)
-    size = chunk if chunk is not None else default_chunk(campaign.runs, n_workers)
-    ranges = campaign.chunks(size)
-    stops = dict(ranges)
-    results = _local_results(campaign, ranges, n_workers) if client is None else _dask_results(campaign, ranges, client)
-
-    schema = _schema(campaign.columns)
-    writer = _PartWriter(Path(out)) if out is not None else None
-    tables: Dict[int, Any] = {}
-    done = 0
-    for start, columns in results:
-        if start in tables:  # a chunk is a pure function: a second copy is the same rows
-            continue
-        table = _table(campaign.columns, columns, schema)
-        tables[start] = table
-        if writer is not None:
-            writer.add(table)
-        done += stops[start] - start
-        if progress is not None:
-            progress(done, campaign.runs)
-    if out is not None:
-        path = str(campaign.path) if campaign.path is not None else None
-        _cfsr.campaign_finish(campaign.text, campaign.base_dir, str(out), path)
-    ordered = [tables[s] for s, _ in ranges]
-    frame = pa.concat_tables(ordered) if ordered else schema.empty_table()
-    return pd.DataFrame(frame.to_pandas())
+    path = str(campaign.path) if campaign.path is not None else None
+    output = _cfsr.CampaignOutput(campaign.text, campaign.base_dir, str(out), path, resume) if out is not None else None
+    client, connected = _checked_client(client)
+    try:
+        if client is not None:
+            n_workers = _dask_workers(client)
+        size = chunk if chunk is not None else default_chunk(campaign.runs, n_workers)
+        ranges = campaign.chunks(size)
+        if output is not None and resume:
+            ranges = [(s, e) for s, e in ranges if not all(output.is_written(i) for i in range(s, e))]
+        stops = dict(ranges)
+        total = sum(e - s for s, e in ranges)
+        results = _local_results(campaign, ranges, n_workers) if client is None else _dask_results(campaign, ranges, client)
+        tables: Dict[int, Any] = {}
+        done = 0
+        try:
+            for start, part in results:
+                if start in tables:  # a chunk is a pure function: a second copy is the same rows
+                    continue
+                tables[start] = pq.read_table(pa.BufferReader(part))
+                if output is not None:
+                    output.add_part(part)
+                done += stops[start] - start
+                if progress is not None:
+                    progress(done, total)
+        finally:
+            results.close()
+        if output is not None:
+            output.finish()
+    finally:
+        if output is not None:
+            output.close()  # stopped early: the parts stay for a resume, the lock is released
+        if connected:
+            client.close()
+    if output is not None:
+        return pd.DataFrame(pq.read_table(str(Path(out) / "runs.parquet")).to_pandas())
+    return pd.DataFrame(pa.concat_tables([tables[s] for s, _ in ranges]).to_pandas())

@@ -2,7 +2,7 @@
 
 import os
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Tuple, Union
+from typing import Any, Callable, List, Optional, Tuple, Union
 
 __all__ = ["Campaign", "run", "run_chunk", "default_chunk"]
 
@@ -22,7 +22,7 @@ class Campaign:
     def key(self) -> str: ...
     def chunks(self, chunk: int) -> List[Tuple[int, int]]: ...
 
-def run_chunk(text: str, base_dir: str, start: int, stop: int) -> Dict[str, Any]: ...
+def run_chunk(text: str, base_dir: str, start: int, stop: int) -> bytes: ...
 def default_chunk(runs: int, workers: int) -> int: ...
 def run(
     campaign: Union[str, os.PathLike[str], Campaign],
@@ -31,5 +31,6 @@ def run(
     chunk: Optional[int] = None,
     workers: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
+    resume: bool = False,
 ) -> Any:
     """One row per run, in run order, as a pandas.DataFrame (columns of runs.parquet)."""
