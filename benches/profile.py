@@ -228,8 +228,8 @@ in the phases above.
 ## Allocations
 
 A mission step allocates nothing on the heap once the run has started: the workspaces
-(`Data`) are made once per run, fixed-size buffers live on the stack, and the per-step series
-are reserved for the whole run when it starts. `tests/allocations.rs` counts allocations with a
+(`Data`) are made once per run, fixed-size buffers live on the stack, and the per-step series,
+kept only for a caller that asks for it, are reserved for the whole run when it starts. `tests/allocations.rs` counts allocations with a
 counting global allocator over every step of the built-in scenario and fails on any. The core
 (`cfsr-core`) never allocates. With the MCAP log (`cfsr run`), a step without a log sample
 allocates nothing either (also counted by `tests/allocations.rs`), and neither do most

@@ -28,6 +28,15 @@ pub enum OutputError {
         /// The output path.
         path: PathBuf,
     },
+    /// The directory of the output path does not exist or is not a directory.
+    NoDirectory {
+        /// The output path.
+        path: PathBuf,
+        /// Its directory.
+        dir: PathBuf,
+        /// Why it cannot hold the file (`NotFound`, `NotADirectory`, a permission error).
+        source: std::io::Error,
+    },
     /// Creating, writing, syncing or renaming the file.
     Io {
         /// The output path.
@@ -49,6 +58,9 @@ impl fmt::Display for OutputError {
             }
             OutputError::NotRegular { path } => write!(f, "output {} exists and is not a regular file", path.display()),
             OutputError::NoFileName { path } => write!(f, "output {} has no file name", path.display()),
+            OutputError::NoDirectory { path, dir, source } => {
+                write!(f, "output {}: directory {}: {source}", path.display(), dir.display())
+            }
             OutputError::Io { path, source } => write!(f, "cannot write {}: {source}", path.display()),
         }
     }
@@ -57,7 +69,7 @@ impl fmt::Display for OutputError {
 impl std::error::Error for OutputError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            OutputError::Io { source, .. } => Some(source),
+            OutputError::Io { source, .. } | OutputError::NoDirectory { source, .. } => Some(source),
             _ => None,
         }
     }
@@ -71,6 +83,21 @@ pub fn check_target(path: &Path) -> Result<(), OutputError> {
         Ok(m) if m.file_type().is_symlink() => Err(OutputError::Symlink { path: path.to_owned() }),
         Ok(m) if !m.is_file() => Err(OutputError::NotRegular { path: path.to_owned() }),
         Ok(_) => Ok(()),
+    }
+}
+
+/// Checks that the directory of `path` exists and is a directory (the current directory for a
+/// bare file name), so that an output can be refused before a long computation, not after.
+pub fn check_directory(path: &Path) -> Result<(), OutputError> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let refuse = |source| OutputError::NoDirectory { path: path.to_owned(), dir: dir.to_owned(), source };
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => Ok(()),
+        Ok(_) => Err(refuse(std::io::Error::from(std::io::ErrorKind::NotADirectory))),
+        Err(e) => Err(refuse(e)),
     }
 }
 

@@ -126,6 +126,42 @@ impl cfsr::mission::RunObserver for FailAtStep {
     }
 }
 
+/// An observer that asks for the per-step series.
+struct WantsSeries;
+
+impl cfsr::mission::RunObserver for WantsSeries {
+    fn step(&mut self, _k: usize, _steps: usize, _t: f64) -> Result<(), MissionError> {
+        Ok(())
+    }
+
+    fn sample(&mut self, _sample: &cfsr::mission::StepSample) -> Result<(), MissionError> {
+        Ok(())
+    }
+
+    fn wants_series(&self) -> bool {
+        true
+    }
+}
+
+#[test]
+fn the_per_step_series_is_kept_only_when_asked_for_and_the_summary_is_the_same() {
+    let mut s = Scenario::default_capture();
+    s.simulation.duration = 10.0;
+    s.arm.reach_end = 8.0;
+    let mission = Mission::new(&s).unwrap();
+    let (plain, none) = mission.run_observed(None, None, &mut Quiet).unwrap();
+    assert!(none.is_none(), "a run keeps no series unless asked");
+    assert!(mission.run(None, &mut |_| Ok(())).unwrap().1.is_none());
+    let (kept, series) = mission.run_observed(None, None, &mut WantsSeries).unwrap();
+    let series = series.expect("the series asked for");
+    assert_eq!(plain, kept);
+    assert_eq!(series.t.len(), cfsr::mission::step_count(&s).unwrap() + 1);
+    // The post-reach peak, kept as a running maximum, is that of the series.
+    let after = series.t.iter().zip(&series.ee_error_m).filter(|(t, _)| **t >= s.arm.reach_end);
+    let peak = after.fold(0.0, |a: f64, (_, e)| a.max(*e));
+    assert!(peak > 0.0 && kept.max_ee_error_after_reach_m == peak, "{} vs {peak}", kept.max_ee_error_after_reach_m);
+}
+
 #[test]
 fn a_run_that_fails_still_leaves_a_finished_mcap_file() {
     let mut s = Scenario::default_capture();

@@ -5,7 +5,7 @@
 use std::path::{Component, Path, PathBuf};
 
 use crate::mission::Scenario;
-use crate::output_file::check_target;
+use crate::output_file::{check_directory, check_target};
 
 /// A file named on the command line or in a scenario, with the role it plays in messages.
 pub struct Named<'a> {
@@ -69,6 +69,15 @@ pub fn check_outputs(inputs: &[Named], outputs: &[Named]) -> Result<(), String> 
                 out.path.display()
             ));
         }
+    }
+    Ok(())
+}
+
+/// Fails if the directory of an output does not exist (or is not a directory): run before a
+/// computation whose outputs are written at its end, so that a typo fails at once.
+pub fn check_directories(outputs: &[Named]) -> Result<(), String> {
+    for out in outputs {
+        check_directory(out.path).map_err(|e| format!("{}: {e}", out.role))?;
     }
     Ok(())
 }

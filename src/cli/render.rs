@@ -115,7 +115,9 @@ fn save(image: &Image, output: &Path) -> Result<(), String> {
 pub fn render(args: &RenderArgs) -> Result<(), CliError> {
     let files: Vec<_> = args.urdf.iter().flat_map(|p| paths::urdf_inputs("--urdf", p)).collect();
     let inputs: Vec<paths::Named> = files.iter().map(|(role, p)| paths::Named { role, path: p }).collect();
-    paths::check_outputs(&inputs, &[paths::Named { role: "--output", path: &args.output }])?;
+    let outputs = [paths::Named { role: "--output", path: &args.output }];
+    paths::check_outputs(&inputs, &outputs)?;
+    paths::check_directories(&outputs)?;
     let robot = RenderRobot::load(args.urdf.as_deref()).map_err(|e| e.to_string())?;
     for n in &robot.notes {
         note(&format!("cfsr: note: {n}"));
@@ -159,7 +161,9 @@ pub fn render(args: &RenderArgs) -> Result<(), CliError> {
 
 /// `cfsr figure4`: the paper's Figure 4 ([`cfsr_viz::figure4`]) as a PNG of 3 × 2 panels.
 pub fn figure4(args: &Figure4Args) -> Result<(), CliError> {
-    paths::check_outputs(&[], &[paths::Named { role: "--output", path: &args.output }])?;
+    let outputs = [paths::Named { role: "--output", path: &args.output }];
+    paths::check_outputs(&[], &outputs)?;
+    paths::check_directories(&outputs)?;
     let renderer = Renderer::new().map_err(|e| e.to_string())?;
     let image =
         cfsr_viz::figure4::render_figure4(&renderer, args.panel_width, args.panel_height).map_err(|e| e.to_string())?;

@@ -248,8 +248,12 @@ pub fn run(mut args: RunArgs) -> Result<(), CliError> {
             return Err(format!("unknown --mode {m:?}: expected one of {:?}", crate::mission::MODE_NAMES).into());
         }
     }
-    let mcap = args.mcap.clone().or(scenario.output.mcap.clone()).unwrap_or_else(|| PathBuf::from("cfsr_run.mcap"));
-    let mut outputs = vec![paths::Named { role: "the MCAP log", path: &mcap }];
+    let (mcap_role, mcap) = match (&args.mcap, &scenario.output.mcap) {
+        (Some(p), _) => ("--mcap", p.clone()),
+        (None, Some(p)) => ("the scenario's output.mcap", p.clone()),
+        (None, None) => ("the MCAP log", PathBuf::from("cfsr_run.mcap")),
+    };
+    let mut outputs = vec![paths::Named { role: mcap_role, path: &mcap }];
     outputs.extend(args.summary.iter().map(|p| paths::Named { role: "--summary", path: p }));
     outputs.extend(args.plot.iter().map(|p| paths::Named { role: "--plot", path: p }));
     outputs.extend(args.series.iter().map(|p| paths::Named { role: "--series", path: p }));
@@ -257,6 +261,11 @@ pub fn run(mut args: RunArgs) -> Result<(), CliError> {
     outputs.extend(args.gif.iter().map(|p| paths::Named { role: "--gif", path: p }));
     let inputs = input_files(&args.scenario, &scenario);
     paths::check_outputs(&named(&inputs), &outputs)?;
+    paths::check_directories(&outputs)?;
+    #[cfg(feature = "viz")]
+    if let Some(dir) = args.frames.as_ref().filter(|d| d.exists() && !d.is_dir()) {
+        return Err(format!("--frames: {} exists and is not a directory", dir.display()).into());
+    }
     if let Some(series) = &args.series {
         crate::table::Format::from_path(series).map_err(|e| format!("--series: {e}"))?;
     }
@@ -277,7 +286,7 @@ pub fn run(mut args: RunArgs) -> Result<(), CliError> {
     check_finite_run(&summary, &log)?;
     if let Some(path) = &args.summary {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-        crate::output_file::write_file(path, text.as_bytes()).map_err(|e| e.to_string())?;
+        crate::output_file::write_file(path, text.as_bytes()).map_err(|e| format!("--summary: {e}"))?;
     }
     let mut text =
         format!("{}MCAP log: {} (open in Foxglove)", crate::mission::summary_table(&summary), mcap.display());
@@ -285,11 +294,14 @@ pub fn run(mut args: RunArgs) -> Result<(), CliError> {
         if let Some(path) = &args.plot {
             let title = format!("{}: {} run", scenario.name, summary.mode);
             let figure = crate::mission::run_figure(&title, mission.model(), &scenario.limits, record);
-            crate::output_file::write_file(path, figure.to_svg().as_bytes()).map_err(|e| e.to_string())?;
+            crate::output_file::write_file(path, figure.to_svg().as_bytes()).map_err(|e| format!("--plot: {e}"))?;
             text += &format!("\nplot: {}", path.display());
         }
         if let Some(path) = &args.series {
-            record.write_table(path).map_err(|e| format!("--series: {e}"))?;
+            record.write_table(path).map_err(|e| match e {
+                crate::table::TableError::Output(e) => format!("--series: {e}"),
+                e => format!("--series: cannot write {}: {e}", path.display()),
+            })?;
             text += &format!("\nseries: {} ({} steps)", path.display(), record.steps.len());
         }
     }
@@ -301,7 +313,8 @@ pub fn run(mut args: RunArgs) -> Result<(), CliError> {
         }
         if let Some(gif) = &args.gif {
             let out = FramesOut::Gif(gif, GIF_SIZE.0, GIF_SIZE.1);
-            text += &format!("\n{}", write_frames(&scenario, &samples, out, args.fps)?);
+            let written = write_frames(&scenario, &samples, out, args.fps).map_err(|e| format!("--gif: {e}"))?;
+            text += &format!("\n{written}");
         }
     }
     emit(&text)
@@ -315,6 +328,7 @@ pub fn compare(args: CompareArgs) -> Result<(), CliError> {
     let mut outputs = vec![paths::Named { role: "--plot", path: plot }];
     outputs.extend(args.json.iter().map(|p| paths::Named { role: "--json", path: p }));
     paths::check_outputs(&named(&inputs), &outputs)?;
+    paths::check_directories(&outputs)?;
     check_size(&Mission::new(&scenario).map_err(|e| e.to_string())?, args.allow_large)?;
     let mut watch = Watch::new(args.quiet);
     signals::install()?;
@@ -327,7 +341,7 @@ pub fn compare(args: CompareArgs) -> Result<(), CliError> {
     if let Some(path) = &args.json {
         let doc = serde_json::json!({ "scenario": scenario.name, "modes": summaries });
         let json = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
-        crate::output_file::write_file(path, json.as_bytes()).map_err(|e| e.to_string())?;
+        crate::output_file::write_file(path, json.as_bytes()).map_err(|e| format!("--json: {e}"))?;
         text += &format!("\ntable: {}", path.display());
     }
     emit(&text)

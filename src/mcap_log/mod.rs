@@ -129,8 +129,13 @@ pub enum McapLogError {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The MCAP writer.
-    Mcap(mcap::McapError),
+    /// The MCAP writer (an I/O error of the writer or its chunk compression is [`McapLogError::Io`]).
+    Mcap {
+        /// The log file.
+        path: PathBuf,
+        /// The writer's error.
+        source: mcap::McapError,
+    },
     /// Serialising a message.
     Json(serde_json::Error),
     /// The model or configuration (e.g. a `q` of the wrong length).
@@ -147,7 +152,7 @@ impl fmt::Display for McapLogError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             McapLogError::Io { path, source } => write!(f, "MCAP log {}: {source}", path.display()),
-            McapLogError::Mcap(e) => write!(f, "MCAP writer: {e}"),
+            McapLogError::Mcap { path, source } => write!(f, "MCAP log {}: {source}", path.display()),
             McapLogError::Json(e) => write!(f, "MCAP message serialisation: {e}"),
             McapLogError::Model(e) => write!(f, "MCAP log: {e}"),
             McapLogError::Invalid(m) => write!(f, "MCAP log: {m}"),
@@ -161,7 +166,7 @@ impl std::error::Error for McapLogError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             McapLogError::Io { source, .. } => Some(source),
-            McapLogError::Mcap(e) => Some(e),
+            McapLogError::Mcap { source, .. } => Some(source),
             McapLogError::Json(e) => Some(e),
             McapLogError::Model(e) => Some(e),
             McapLogError::Invalid(_) => None,
@@ -171,9 +176,14 @@ impl std::error::Error for McapLogError {
     }
 }
 
-impl From<mcap::McapError> for McapLogError {
-    fn from(e: mcap::McapError) -> Self {
-        McapLogError::Mcap(e)
+impl McapLogError {
+    /// The error of the MCAP writer of `path`: its I/O errors (writing the file, compressing a
+    /// chunk) keep the operating system's error, e.g. `No space left on device (os error 28)`.
+    fn mcap(path: &Path, source: mcap::McapError) -> Self {
+        match source {
+            mcap::McapError::Io(source) => McapLogError::Io { path: path.to_owned(), source },
+            source => McapLogError::Mcap { path: path.to_owned(), source },
+        }
     }
 }
 
@@ -297,15 +307,16 @@ impl McapLog {
         let (file, partial) = crate::output_file::create_partial(path).map_err(McapLogError::Output)?;
         let options =
             compressed(mcap::WriteOptions::new()).profile("").library(concat!("cfsr ", env!("CARGO_PKG_VERSION")));
-        let mut writer = options.create(BufWriter::new(file))?;
+        let mut writer = options.create(BufWriter::new(file)).map_err(|e| McapLogError::mcap(path, e))?;
         let (attachments, not_attached) = provenance::attachments(setup.scenario_toml, setup.urdf, &meshes);
-        write_provenance(&mut writer, setup, &attachments, &not_attached)?;
+        write_provenance(&mut writer, path, setup, &attachments, &not_attached)?;
         let scene_schema = schemas::scene_update();
-        let tf = add_channel(&mut writer, TF_TOPIC, schemas::FRAME_TRANSFORMS, &schemas::frame_transforms())?;
-        let scene = add_channel(&mut writer, SCENE_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
-        let markers = add_channel(&mut writer, MARKERS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
-        let trail_channel = add_channel(&mut writer, TRAIL_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
-        let arrows = add_channel(&mut writer, ARROWS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let w = &mut writer;
+        let tf = add_channel(w, path, TF_TOPIC, schemas::FRAME_TRANSFORMS, &schemas::frame_transforms())?;
+        let scene = add_channel(w, path, SCENE_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let markers = add_channel(w, path, MARKERS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let trail_channel = add_channel(w, path, TRAIL_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
+        let arrows = add_channel(w, path, ARROWS_TOPIC, schemas::SCENE_UPDATE, &scene_schema)?;
         let t0_stamp = Time::from_nanos(setup.epoch_unix_ns);
         let mut log = McapLog {
             writer: Some(writer),
@@ -337,7 +348,7 @@ impl McapLog {
         let mut entities = bodies;
         entities.push(scene::target_entity(TARGET_FRAME, size, t0));
         let update = SceneUpdate { deletions: foxglove::EmptyList, entities };
-        write(&mut log.writer, &mut log.buf, &mut log.scene, setup.epoch_unix_ns, &update)?;
+        write(&mut log.writer, &log.path, &mut log.buf, &mut log.scene, setup.epoch_unix_ns, &update)?;
         Ok(log)
     }
 
@@ -372,7 +383,7 @@ impl McapLog {
             target.set_placement(stamp, &lvlh_target);
         }
         let batch = FrameTransforms { transforms };
-        let written = write(&mut self.writer, &mut self.buf, &mut self.tf, ns, &batch);
+        let written = write(&mut self.writer, &self.path, &mut self.buf, &mut self.tf, ns, &batch);
         self.transforms = batch.transforms;
         written
     }
@@ -389,13 +400,14 @@ impl McapLog {
         if !self.json.contains_key(topic) {
             let name = format!("cfsr.{}", topic.trim_start_matches('/').replace('/', "."));
             let schema = schemas::infer(&serde_json::to_value(value)?);
-            let channel = add_channel(writer(&mut self.writer)?, topic, &name, &schema)?;
+            let channel = add_channel(writer(&mut self.writer)?, &self.path, topic, &name, &schema)?;
             self.json.insert(topic.to_owned(), channel);
         }
         let Some(channel) = self.json.get_mut(topic) else {
             return Err(McapLogError::Invalid(format!("topic `{topic}` has no channel")));
         };
-        write_with(&mut self.writer, &mut self.buf, channel, ns, |out| serde_json::to_writer(out, value))
+        let path = &self.path;
+        write_with(&mut self.writer, path, &mut self.buf, channel, ns, |out| serde_json::to_writer(out, value))
     }
 
     /// Writes the markers of one step at time `t` (s): on [`MARKERS_TOPIC`] the grasp point
@@ -416,18 +428,19 @@ impl McapLog {
             if let Some(keyframe) = self.trail.push(p) {
                 let whole = &mut self.trail_update.entities;
                 markers::set_trail(markers::entity_at(whole, 0, stamp, LVLH_FRAME, markers::TRAIL_ENTITY_ID), keyframe);
-                write(&mut self.writer, &mut self.buf, &mut self.trail_channel, ns, &self.trail_update)?;
+                let update = &self.trail_update;
+                write(&mut self.writer, &self.path, &mut self.buf, &mut self.trail_channel, ns, update)?;
             }
             let id = markers::TRAIL_RECENT_ENTITY_ID;
             markers::set_trail(markers::entity_at(entities, n, stamp, LVLH_FRAME, id), self.trail.recent());
             n += 1;
         }
         entities.truncate(n);
-        write(&mut self.writer, &mut self.buf, &mut self.markers, ns, &self.marker_update)?;
+        write(&mut self.writer, &self.path, &mut self.buf, &mut self.markers, ns, &self.marker_update)?;
         if m.commanded_B.is_some() || m.arm_reaction_B.is_some() {
             let base = self.model.body_names()[0].as_str();
             markers::set_arrow_entities(&mut self.arrow_update.entities, stamp, base, m, &self.arrow_scale)?;
-            write(&mut self.writer, &mut self.buf, &mut self.arrows, ns, &self.arrow_update)?;
+            write(&mut self.writer, &self.path, &mut self.buf, &mut self.arrows, ns, &self.arrow_update)?;
         }
         Ok(())
     }
@@ -435,8 +448,7 @@ impl McapLog {
     /// Closes the current chunk and flushes it to the operating system, so that a reader of
     /// the `.partial` file sees every message so far even if the process is then killed.
     pub fn flush(&mut self) -> Result<(), McapLogError> {
-        writer(&mut self.writer)?.flush()?;
-        Ok(())
+        writer(&mut self.writer)?.flush().map_err(|e| McapLogError::mcap(&self.path, e))
     }
 
     /// Finishes the file (last chunk, summary, indexes, footer), flushes it to disk and
@@ -451,7 +463,7 @@ impl McapLog {
         let io = |source| McapLogError::Io { path: self.path.clone(), source };
         let finished = writer
             .finish()
-            .map_err(McapLogError::from)
+            .map_err(|e| McapLogError::mcap(&self.path, e))
             .and_then(|_| writer.into_inner().into_inner().map_err(|e| io(e.into_error())));
         match finished {
             Ok(file) => crate::output_file::commit(file, &self.partial, &self.path).map_err(McapLogError::Output),
@@ -480,6 +492,7 @@ fn writer(w: &mut Option<Writer>) -> Result<&mut Writer, McapLogError> {
 /// Writes the metadata record and the attachments at the start of the file.
 fn write_provenance(
     w: &mut Writer,
+    path: &Path,
     setup: &LogSetup<'_>,
     attachments: &[provenance::Attachment],
     not_attached: &[String],
@@ -496,7 +509,9 @@ fn write_provenance(
         ("not_attached", not_attached.join("\n")),
     ];
     let metadata: BTreeMap<String, String> = entries.into_iter().map(|(k, v)| (k.to_owned(), v)).collect();
-    w.write_metadata(&mcap::records::Metadata { name: provenance::METADATA_NAME.into(), metadata })?;
+    let mcap_error = |e| McapLogError::mcap(path, e);
+    w.write_metadata(&mcap::records::Metadata { name: provenance::METADATA_NAME.into(), metadata })
+        .map_err(mcap_error)?;
     for a in attachments {
         w.attach(&mcap::Attachment {
             log_time: setup.epoch_unix_ns,
@@ -504,33 +519,44 @@ fn write_provenance(
             name: a.name.clone(),
             media_type: a.media_type.into(),
             data: Cow::Borrowed(&a.data),
-        })?;
+        })
+        .map_err(mcap_error)?;
     }
     Ok(())
 }
 
-/// Adds a JSON channel on `topic` with the JSON Schema `schema` named `name`.
-fn add_channel(w: &mut Writer, topic: &str, name: &str, schema: &serde_json::Value) -> Result<Channel, McapLogError> {
-    let schema_id = w.add_schema(name, "jsonschema", &serde_json::to_vec(schema)?)?;
-    let id = w.add_channel(schema_id, topic, "json", &BTreeMap::new())?;
+/// Adds a JSON channel on `topic` with the JSON Schema `schema` named `name` to the log of `path`.
+fn add_channel(
+    w: &mut Writer,
+    path: &Path,
+    topic: &str,
+    name: &str,
+    schema: &serde_json::Value,
+) -> Result<Channel, McapLogError> {
+    let mcap_error = |e| McapLogError::mcap(path, e);
+    let schema_id = w.add_schema(name, "jsonschema", &serde_json::to_vec(schema)?).map_err(mcap_error)?;
+    let id = w.add_channel(schema_id, topic, "json", &BTreeMap::new()).map_err(mcap_error)?;
     Ok(Channel { id, sequence: 0 })
 }
 
-/// Writes the Foxglove `message` ([`json::WriteJson`]) on `channel` at log time `ns`.
+/// Writes the Foxglove `message` ([`json::WriteJson`]) on `channel` at log time `ns` to the
+/// log of `path`.
 fn write<T: json::WriteJson>(
     w: &mut Option<Writer>,
+    path: &Path,
     buf: &mut Vec<u8>,
     channel: &mut Channel,
     ns: u64,
     message: &T,
 ) -> Result<(), McapLogError> {
-    write_with(w, buf, channel, ns, |out| message.write_json(out))
+    write_with(w, path, buf, channel, ns, |out| message.write_json(out))
 }
 
 /// Writes on `channel` at log time `ns` the message that `fill` serialises into `buf` (cleared
-/// first, its capacity kept from one message to the next).
+/// first, its capacity kept from one message to the next) to the log of `path`.
 fn write_with(
     w: &mut Option<Writer>,
+    path: &Path,
     buf: &mut Vec<u8>,
     channel: &mut Channel,
     ns: u64,
@@ -544,7 +570,7 @@ fn write_with(
         log_time: ns,
         publish_time: ns,
     };
-    writer(w)?.write_to_known_channel(&header, buf)?;
+    writer(w)?.write_to_known_channel(&header, buf).map_err(|e| McapLogError::mcap(path, e))?;
     channel.sequence = channel.sequence.wrapping_add(1);
     Ok(())
 }

@@ -91,10 +91,12 @@ impl McapLog {
         let stamp = Time::from_nanos(ns);
         let grasp = Se3::new(Matrix3::identity(), r_GC_C.into());
         let transforms = vec![FrameTransform::from_placement(stamp, TARGET_FRAME, GRASP_FRAME, &grasp)];
-        write(&mut self.writer, &mut self.buf, &mut self.tf, ns, &FrameTransforms { transforms })?;
+        let batch = FrameTransforms { transforms };
+        write(&mut self.writer, &self.path, &mut self.buf, &mut self.tf, ns, &batch)?;
         let entities = vec![grasp_wrench_entity(stamp, wrench, &self.arrow_scale)?];
         write(
             &mut self.writer,
+            &self.path,
             &mut self.buf,
             &mut self.arrows,
             ns,

@@ -5,13 +5,13 @@ use super::{ControlHook, Mission, MissionError, MissionRun, Series, StepSample, 
 
 impl Mission {
     /// Runs the scenario (in `mode_override` for the whole run if given), calling `observer`
-    /// on the initial state and every `log_every` steps (and the last). Returns the metrics
-    /// and the per-step series.
+    /// on the initial state and every `log_every` steps (and the last). Returns the metrics;
+    /// no per-step series is kept (`None`: memory does not grow with the steps).
     pub fn run(
         &self,
         mode_override: Option<&str>,
         observer: &mut dyn FnMut(&StepSample) -> Result<(), MissionError>,
-    ) -> Result<(Summary, Series), MissionError> {
+    ) -> Result<(Summary, Option<Series>), MissionError> {
         self.run_with_hook(mode_override, None, observer)
     }
 
@@ -23,21 +23,26 @@ impl Mission {
         mode_override: Option<&str>,
         hook: Option<&mut ControlHook<'_>>,
         observer: &mut dyn FnMut(&StepSample) -> Result<(), MissionError>,
-    ) -> Result<(Summary, Series), MissionError> {
+    ) -> Result<(Summary, Option<Series>), MissionError> {
         self.run_observed(mode_override, hook, &mut SamplesOnly(observer))
     }
 
     /// [`Mission::run_with_hook`] reporting to a [`RunObserver`]: its `step` is called before
     /// every step (progress, cancellation: an error there stops the run), its `sample` on the
-    /// logged steps.
+    /// logged steps. The per-step series is returned if the observer
+    /// [wants it](RunObserver::wants_series).
     pub fn run_observed(
         &self,
         mode_override: Option<&str>,
         mut hook: Option<&mut ControlHook<'_>>,
         observer: &mut dyn RunObserver,
-    ) -> Result<(Summary, Series), MissionError> {
+    ) -> Result<(Summary, Option<Series>), MissionError> {
         let log_every = self.scenario.simulation.log_every;
-        let mut run = MissionRun::new(self.clone(), mode_override)?;
+        let mut run = if observer.wants_series() {
+            MissionRun::with_series(self.clone(), mode_override)?
+        } else {
+            MissionRun::new(self.clone(), mode_override)?
+        };
         loop {
             let k = run.step_index();
             let last = k == run.steps();
@@ -65,6 +70,12 @@ pub trait RunObserver {
     fn step(&mut self, k: usize, steps: usize, t: f64) -> Result<(), MissionError>;
     /// Called on the initial state, every `simulation.log_every` steps and the last.
     fn sample(&mut self, sample: &StepSample) -> Result<(), MissionError>;
+    /// Whether the run keeps the per-step [`Series`] for this caller (about 32 bytes a step);
+    /// by default it does not, and a run's memory is bounded by what the observer keeps of
+    /// its samples.
+    fn wants_series(&self) -> bool {
+        false
+    }
 }
 
 /// A sample callback as a [`RunObserver`] that ignores the steps.

@@ -64,8 +64,9 @@ pub struct Summary {
     pub capture: Option<super::capture::CaptureSummary>,
 }
 
-/// Time series kept for plots: time (s), end-effector error (m), base displacement (m),
-/// base force magnitude (N).
+/// Per-step time series: time (s), end-effector error (m), base displacement (m), base force
+/// magnitude (N), and the free target's state. Kept only for a caller that asks for it
+/// ([`super::RunObserver::wants_series`], [`Metrics::keep_series`]): it grows with every step.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
 pub struct Series {
     /// Time (s).
@@ -100,8 +101,8 @@ pub struct Metrics {
     summary: Summary,
     saturated_steps: usize,
     steps: usize,
-    /// The recorded series.
-    pub series: Series,
+    /// The per-step series, when kept ([`Metrics::keep_series`]).
+    pub series: Option<Series>,
 }
 
 fn norm3(x: &[f64]) -> f64 {
@@ -142,12 +143,23 @@ impl Metrics {
             },
             saturated_steps: 0,
             steps: 0,
-            series: Series::default(),
+            series: None,
         }
     }
 
+    /// Keeps the per-step [`Series`] from now on, reserved for `steps` steps so that no step
+    /// allocates (docs/performance.md#allocations). Without it the metrics take the same
+    /// memory however long the run.
+    pub fn keep_series(&mut self, steps: usize) {
+        let mut series = Series::default();
+        for s in [&mut series.t, &mut series.ee_error_m, &mut series.base_displacement_m, &mut series.base_force_n] {
+            s.reserve(steps + 1);
+        }
+        self.series = Some(series);
+    }
+
     /// Adds the step starting at `t` (the command is held over `dt` for the integrals; the
-    /// last sample adds no interval).
+    /// last sample adds no interval); `after_reach`: `t` is past the end of the reach window.
     #[allow(clippy::too_many_arguments)]
     pub fn add(
         &mut self,
@@ -159,6 +171,7 @@ impl Metrics {
         grasp: &Vector3<f64>,
         reference: Option<&BaseReference>,
         reaction: &[f64; 6],
+        after_reach: bool,
         last: bool,
     ) -> Result<(), crate::core::Error> {
         let att = crate::core::config::base_rotation(q)?;
@@ -185,19 +198,24 @@ impl Metrics {
         }
         m.max_arm_reaction_force_n = m.max_arm_reaction_force_n.max(norm3(&reaction[..3]));
         m.max_arm_reaction_torque_nm = m.max_arm_reaction_torque_nm.max(norm3(&reaction[3..]));
+        if after_reach {
+            m.max_ee_error_after_reach_m = m.max_ee_error_after_reach_m.max(ee_error);
+        }
         m.final_ee_error_m = ee_error;
         m.base_displacement_m = (p - p0).norm();
         m.base_attitude_change_rad = att.angle_to(&att0);
         m.duration_s = t;
-        self.series.t.push(t);
-        self.series.ee_error_m.push(ee_error);
-        self.series.base_displacement_m.push((p - p0).norm());
-        self.series.base_force_n.push(force);
+        if let Some(series) = self.series.as_mut() {
+            series.t.push(t);
+            series.ee_error_m.push(ee_error);
+            series.base_displacement_m.push((p - p0).norm());
+            series.base_force_n.push(force);
+        }
         Ok(())
     }
 
-    /// The summary (Δv, propellant, the post-reach error) and the series once the run ended.
-    pub fn finish(mut self, scenario: &Scenario, stop: Stop) -> (Summary, Series) {
+    /// The summary (Δv, propellant) and the series, if kept, once the run ended.
+    pub fn finish(mut self, scenario: &Scenario, stop: Stop) -> (Summary, Option<Series>) {
         let m = &mut self.summary;
         m.scenario = scenario.name.clone();
         m.mode = self.mode.clone();
@@ -205,13 +223,6 @@ impl Metrics {
         m.base_delta_v_mps = m.base_force_impulse_ns / self.mass;
         m.propellant_kg = self.mass * (1.0 - (-m.base_delta_v_mps / (self.isp * G0)).exp());
         m.saturated_fraction = if self.steps == 0 { 0.0 } else { self.saturated_steps as f64 / self.steps as f64 };
-        m.max_ee_error_after_reach_m = self
-            .series
-            .t
-            .iter()
-            .zip(&self.series.ee_error_m)
-            .filter(|(t, _)| **t >= scenario.arm.reach_end)
-            .fold(0.0, |a, (_, e)| a.max(*e));
         (self.summary, self.series)
     }
 }

@@ -90,7 +90,7 @@ fn log_sample(log: &mut McapLog, s: &StepSample) -> Result<(), McapLogError> {
 const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
 
 /// The observer of [`run_logged`]: passes everything on to the caller's, logs each sample and
-/// flushes the log every [`FLUSH_INTERVAL`].
+/// flushes the log every [`FLUSH_INTERVAL`]; keeps the series if the caller wants it.
 struct Logger<'a> {
     log: McapLog,
     flushed: Instant,
@@ -112,6 +112,11 @@ impl RunObserver for Logger<'_> {
     fn sample(&mut self, s: &StepSample) -> Result<(), MissionError> {
         self.inner.sample(s)?;
         Ok(log_sample(&mut self.log, s)?)
+    }
+
+    /// Whether the caller wants the series.
+    fn wants_series(&self) -> bool {
+        self.inner.wants_series()
     }
 }
 
@@ -137,13 +142,14 @@ pub fn target_size_m(target: &super::TargetSpec) -> [f64; 3] {
 /// Runs `scenario` (optionally forcing one mode), logging to `mcap` and reporting to
 /// `observer` (progress, cancellation, samples). The log is finished (summary, index, footer)
 /// and renamed into place also when the run stops on an error or the observer stops it; it is
-/// flushed to disk at least twice a second while the run goes on.
+/// flushed to disk at least twice a second while the run goes on. The per-step series is
+/// returned if `observer` [wants it](RunObserver::wants_series).
 pub fn run_logged(
     scenario: &Scenario,
     mcap: &Path,
     mode: Option<&str>,
     observer: &mut dyn RunObserver,
-) -> Result<(Summary, Series), MissionError> {
+) -> Result<(Summary, Option<Series>), MissionError> {
     let mission = Mission::new(scenario)?;
     let toml = scenario.to_toml();
     let setup = LogSetup {

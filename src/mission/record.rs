@@ -266,4 +266,9 @@ impl super::RunObserver for Recorder<'_> {
         self.record.push(s);
         Ok(())
     }
+
+    /// Whether the inner observer wants the series.
+    fn wants_series(&self) -> bool {
+        self.inner.wants_series()
+    }
 }

@@ -144,13 +144,12 @@ fn base_pose(q: &[f64]) -> Result<Pose, crate::core::Error> {
     Ok(Pose { r_bt_t: Vector3::new(q[0], q[1], q[2]), q_tb })
 }
 
-/// The metrics of a run of `steps` steps starting in `mode`, its series reserved in full so
-/// that no step allocates (docs/performance.md#allocations).
-fn new_metrics(mission: &Mission, mode: &str, steps: usize) -> Metrics {
+/// The metrics of a run of `steps` steps starting in `mode`; with `series` the per-step
+/// series, reserved in full so that no step allocates (docs/performance.md#allocations).
+fn new_metrics(mission: &Mission, mode: &str, steps: usize, series: bool) -> Metrics {
     let mut metrics = Metrics::new(mission.model(), mode, mission.scenario.propulsion.isp);
-    let series = &mut metrics.series;
-    for s in [&mut series.t, &mut series.ee_error_m, &mut series.base_displacement_m, &mut series.base_force_n] {
-        s.reserve(steps + 1);
+    if series {
+        metrics.keep_series(steps);
     }
     metrics
 }
@@ -183,8 +182,20 @@ fn divergence(q: &[f64], v: &[f64]) -> Option<Divergence> {
 
 impl MissionRun {
     /// Starts `mission` at t = 0 (in `mode_override` throughout if given, else on the
-    /// scenario's schedule).
+    /// scenario's schedule). It keeps no per-step [`Series`]: its memory does not grow with the
+    /// steps.
     pub fn new(mission: Mission, mode_override: Option<&str>) -> Result<Self, MissionError> {
+        Self::start(mission, mode_override, false)
+    }
+
+    /// [`MissionRun::new`] keeping the per-step [`Series`] ([`MissionRun::finish`] returns it),
+    /// about 32 bytes a step (more with a free target).
+    pub fn with_series(mission: Mission, mode_override: Option<&str>) -> Result<Self, MissionError> {
+        Self::start(mission, mode_override, true)
+    }
+
+    /// [`MissionRun::new`], keeping the per-step series if `series`.
+    fn start(mission: Mission, mode_override: Option<&str>, series: bool) -> Result<Self, MissionError> {
         if let Some(m) = mode_override {
             check_mode(m)?;
         }
@@ -200,7 +211,7 @@ impl MissionRun {
         let reach_from = mission.end_effector_position(&mut data, q0)?;
         let mode = mission.mode_name(0.0, mode_override).to_owned();
         let hold = base_pose(q0)?;
-        let metrics = new_metrics(&mission, &mode, steps);
+        let metrics = new_metrics(&mission, &mode, steps, series);
         let capture = Capture::new(&mission)?;
         Ok(Self {
             capture,
@@ -281,7 +292,7 @@ impl MissionRun {
             // Nothing recorded yet: the run starts in the new mode.
             let mission = &self.mission;
             let start = mission.mode_name(0.0, mode);
-            self.metrics = new_metrics(mission, start, self.steps);
+            self.metrics = new_metrics(mission, start, self.steps, self.metrics.series.is_some());
         }
         Ok(())
     }
@@ -378,9 +389,10 @@ impl MissionRun {
         forward_kinematics(model, data, q)?;
         let reference = law.base_reference(t);
         let last = self.step == self.steps;
-        self.metrics.add(t, dt, q, &out, &end_effector_t, &grasp_point_t, reference.as_ref(), &arm_reaction_b, last)?;
-        if let Some(b) = &target {
-            let series = &mut self.metrics.series;
+        let after_reach = t >= mission.scenario.arm.reach_end;
+        let (ee, grasp, reaction) = (&end_effector_t, &grasp_point_t, &arm_reaction_b);
+        self.metrics.add(t, dt, q, &out, ee, grasp, reference.as_ref(), reaction, after_reach, last)?;
+        if let (Some(b), Some(series)) = (&target, self.metrics.series.as_mut()) {
             let (r, q_tc) = (b.position_t(), b.attitude_tc().coords);
             series.target_position_m.push([r.x, r.y, r.z]);
             series.target_quaternion_xyzw.push([q_tc.x, q_tc.y, q_tc.z, q_tc.w]);
@@ -479,16 +491,17 @@ impl MissionRun {
         Ok(())
     }
 
-    /// The summary and series so far (the final ones once finished).
-    pub fn summary(&self) -> (Summary, Series) {
+    /// The summary and series (if kept, [`MissionRun::with_series`]) so far (the final ones
+    /// once finished).
+    pub fn summary(&self) -> (Summary, Option<Series>) {
         let (mut summary, series) =
             self.metrics.clone().finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration));
         summary.capture = self.capture.as_ref().map(|c| c.summary().clone());
         (summary, series)
     }
 
-    /// The summary and series, consuming the run.
-    pub fn finish(self) -> (Summary, Series) {
+    /// The summary and series (if kept), consuming the run.
+    pub fn finish(self) -> (Summary, Option<Series>) {
         let capture = self.capture.as_ref().map(|c| c.summary().clone());
         let (mut summary, series) = self.metrics.finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration));
         summary.capture = capture;

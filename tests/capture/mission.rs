@@ -2,7 +2,28 @@
 //! within the actuator limits, and every capture key is validated with errors naming it.
 
 use cfsr::core::control::Limits;
-use cfsr::mission::{Mission, Scenario};
+use cfsr::mission::{Mission, MissionError, RunObserver, Scenario, StepSample};
+
+/// The free target's angular rate at every logged sample (time, rad/s); asks for the per-step
+/// series.
+struct TargetRates(Vec<(f64, f64)>);
+
+impl RunObserver for TargetRates {
+    fn step(&mut self, _k: usize, _steps: usize, _t: f64) -> Result<(), MissionError> {
+        Ok(())
+    }
+
+    fn sample(&mut self, sample: &StepSample) -> Result<(), MissionError> {
+        if let Some(t) = sample.target {
+            self.0.push((sample.t, t.angular_velocity_t().norm()));
+        }
+        Ok(())
+    }
+
+    fn wants_series(&self) -> bool {
+        true
+    }
+}
 
 /// Captures at the commanded time within the envelope, keeps the grasp wrench under its limits,
 /// detumbles below the threshold rate within the base force and torque limits.
@@ -10,15 +31,9 @@ use cfsr::mission::{Mission, Scenario};
 fn capture_detumble_captures_and_detumbles_within_its_limits() {
     let s = Scenario::capture_detumble();
     let mission = Mission::new(&s).unwrap();
-    let mut rates = Vec::new();
-    let (summary, series) = mission
-        .run(None, &mut |sample| {
-            if let Some(t) = sample.target {
-                rates.push((sample.t, t.angular_velocity_t().norm()));
-            }
-            Ok(())
-        })
-        .unwrap();
+    let mut observer = TargetRates(Vec::new());
+    let (summary, series) = mission.run_observed(None, None, &mut observer).unwrap();
+    let (rates, series) = (observer.0, series.expect("the series the observer asked for"));
     let c = summary.capture.as_ref().expect("capture metrics of a free target");
     assert!(c.captured, "not captured: {}", c.capture_outcome);
     let close = s.capture.close_time.unwrap();

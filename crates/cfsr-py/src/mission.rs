@@ -57,6 +57,11 @@ impl RunObserver for SignalCheck<'_> {
         }
         Ok(())
     }
+
+    /// The per-step series is returned unless a table of the logged steps replaces it.
+    fn wants_series(&self) -> bool {
+        self.record.is_none()
+    }
 }
 
 /// Refuses a run above the step limit, or with a log (`logged`) above the log-size limit.
@@ -165,6 +170,8 @@ pub fn run_scenario<'py>(
         return Err(e);
     }
     let (summary, series) = result.map_err(|e| PyValueError::new_err(e.to_string()))?;
+    // Not kept with `dataframe=True`, whose table of the logged steps is returned instead.
+    let series = series.unwrap_or_default();
     let d = PyDict::new(py);
     let value = serde_json::to_value(&summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
     for (k, v) in value.as_object().into_iter().flatten() {
