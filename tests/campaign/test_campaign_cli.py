@@ -151,7 +151,7 @@ def test_memory_stays_flat_in_runs(tmp_path):
 def long_campaign(tmp: Path, runs: int, duration: float) -> Path:
     """A campaign of `runs` runs of the tiny scenario flown for `duration` s (0.05 s steps)."""
     scenario = (DATA / "tiny.toml").read_text().replace("duration = 2.0", f"duration = {duration}")
-    (tmp / "long.toml").write_text(scenario)
+    (tmp / "long.toml").write_text(scenario.replace("log_every = 10", "log_every = 10000"))
     text = (DATA / "tiny_campaign.toml").read_text().replace("runs = 8", f"runs = {runs}")
     path = tmp / "long_campaign.toml"
     path.write_text(text.replace('scenario = "tiny.toml"', 'scenario = "long.toml"'))
@@ -170,8 +170,8 @@ def wait_for_lock(out: Path, timeout: float = 30.0) -> str:
 
 
 def test_a_second_campaign_into_a_locked_directory_is_refused_and_sigterm_stops_a_long_run(tmp_path):
-    # Runs of 4 * 10^5 steps: SIGTERM must reach the run in flight, not wait for its end.
-    path = long_campaign(tmp_path, 3, 20_000.0)
+    # Runs of 9 * 10^6 steps (tens of seconds each): SIGTERM must reach the run in flight.
+    path = long_campaign(tmp_path, 3, 450_000.0)
     out = tmp_path / "out"
     first = subprocess.Popen([CFSR, "campaign", path, "--out", out, "--workers", "1", "--quiet"], stderr=subprocess.PIPE, text=True)
     holder = wait_for_lock(out)
@@ -189,7 +189,7 @@ def test_a_second_campaign_into_a_locked_directory_is_refused_and_sigterm_stops_
     _, err = first.communicate(timeout=60)
     assert time.monotonic() - start < 3.0, "SIGTERM waited for the run in flight"
     assert first.returncode == 143, err
-    assert json.loads((out / "summary.json").read_text())["runs"] == 0
+    assert json.loads((out / "summary.json").read_text())["ok"] == 0  # the long run in flight is not written
     # The lock died with its holder: the next campaign takes the directory over.
     done = subprocess.run([CFSR, "campaign", other, "--out", out, "--quiet"], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr

@@ -241,13 +241,13 @@ def test_python_arguments_are_checked_before_anything_runs(reference, tmp_path):
     slow = write_campaign(tmp_path / "slow", 4, duration_s=600.0)
     for kwargs, error, text in [
         ({"progress": 5}, TypeError, "progress"),
-        ({"client": 42}, TypeError, "client"),
+        ({"client": 42, "workers": None}, TypeError, "client"),
         ({"chunk": 0}, ValueError, "chunk"),
         ({"resume": True}, ValueError, "resume"),
     ]:
         start = time.monotonic()
         with pytest.raises(error, match=text):
-            cfsr.campaign.run(slow, workers=1, **kwargs)
+            cfsr.campaign.run(slow, **{"workers": 1, **kwargs})
         assert time.monotonic() - start < 5.0, kwargs
     with pytest.raises(TypeError, match="dict"):
         cfsr.campaign.run({"campaign": {"runs": 2}})

@@ -210,10 +210,12 @@ def run(
             raise ValueError(f"`workers` must be at least 1, got {n_workers}")
     elif workers is not None:
         raise ValueError("`workers` is for the local executor; a Dask cluster sets its own")
-    path = str(campaign.path) if campaign.path is not None else None
-    output = _cfsr.CampaignOutput(campaign.text, campaign.base_dir, str(out), path, resume) if out is not None else None
     client, connected = _checked_client(client)
+    output = None
     try:
+        if out is not None:
+            path = str(campaign.path) if campaign.path is not None else None
+            output = _cfsr.CampaignOutput(campaign.text, campaign.base_dir, str(out), path, resume)
         if client is not None:
             n_workers = _dask_workers(client)
         size = chunk if chunk is not None else default_chunk(campaign.runs, n_workers)
