@@ -386,17 +386,18 @@ def campaign_part(text: str, base_dir: str, start: int, stop: int) -> bytes:
     """Runs ``[start, stop)`` with the GIL released; its rows as a campaign part (Parquet
     bytes with the campaign identity and the row checksum in the footer)."""
 
+@final
 class CampaignOutput:
     """A campaign's output directory, locked from creation to ``finish``."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         text: str,
         base_dir: str,
         out_dir: Union[str, os.PathLike[str]],
         path: Optional[Union[str, os.PathLike[str]]] = None,
         resume: bool = False,
-    ) -> None: ...
+    ) -> "CampaignOutput": ...
     def is_written(self, index: int) -> bool:
         """Whether run ``index`` is already written in the directory."""
     def add_part(self, part: bytes) -> int:
