@@ -173,7 +173,10 @@ impl TableFile {
     /// [`TableFile::finish`] with key-value `metadata` in the Parquet footer.
     pub fn finish_with_metadata(mut self, metadata: &[(String, String)]) -> Result<(), TableError> {
         let Some(writer) = self.writer.take() else { return Ok(()) };
-        let file = writer.finish_with_metadata(metadata)?;
+        let file = writer.finish_with_metadata(metadata).inspect_err(|_| {
+            // The last row group or the footer could not be written (e.g. a full disk).
+            let _ = std::fs::remove_file(&self.partial);
+        })?;
         output_file::commit(file, &self.partial, &self.path)?;
         Ok(())
     }

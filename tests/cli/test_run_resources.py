@@ -149,6 +149,14 @@ def test_an_output_on_a_full_disk_names_the_option_its_path_and_the_os_error(tmp
     assert "No space left on device (os error 28)" in lines[0], p.stderr
 
 
+@needs_small_disk
+def test_a_parquet_series_that_failed_on_a_full_disk_leaves_no_temporary_file(tmp_path):
+    """The Parquet footer cannot be written: `.run.parquet.partial` is removed as well."""
+    p, _ = run_on_full_disk(tmp_path, "--series", "run.parquet")
+    assert p.returncode == 1, (p.returncode, p.stderr)
+    assert p.stdout.split("left:")[1].split() == ["fill"], p.stdout
+
+
 def peak_rss_kib(args):
     """Peak resident memory (KiB) of one run of the binary with `args`: its VmHWM, read every
     10 ms while it runs (getrusage would count the memory of the Python process it was forked
