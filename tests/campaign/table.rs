@@ -24,7 +24,13 @@ fn row(i: u64) -> Vec<Value> {
     };
     let n = if i == 0 { i64::MIN } else { -(i as i64) };
     let run = if i == 1 { u64::MAX } else { i };
-    vec![Value::F64(x), Value::I64(n), Value::U64(run), Value::Bool(i.is_multiple_of(3)), Value::Str(format!("a,\"b\" é{i}"))]
+    vec![
+        Value::F64(x),
+        Value::I64(n),
+        Value::U64(run),
+        Value::Bool(i.is_multiple_of(3)),
+        Value::Str(format!("a,\"b\" é{i}")),
+    ]
 }
 
 #[test]
