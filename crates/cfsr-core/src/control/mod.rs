@@ -9,7 +9,7 @@ mod target_motion;
 mod trajectory;
 
 pub use controller::{joint_angle, ArmTask, ControlOutput, Controller, Gains, GraspTask, Limits, Mode, Pd};
-pub use detumble::Detumble;
+pub use detumble::{Detumble, LoadLimit};
 pub use ik::{resolved_rates, IkColumns, IkWeights};
 pub use target_motion::{GraspPoint, TumblingTarget};
 pub use trajectory::{min_jerk, BaseReference, BaseTrajectory, JointTrajectory, Pose};
