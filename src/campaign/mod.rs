@@ -137,6 +137,11 @@ impl RunObserver for StopPoll<'_> {
     fn sample(&mut self, _sample: &StepSample) -> Result<(), MissionError> {
         Ok(())
     }
+
+    /// The same stop inside a step (the compliant grasp's substeps).
+    fn poll(&mut self, t: f64) -> Result<(), MissionError> {
+        self.step(0, 0, t)
+    }
 }
 
 /// Flies `scenario` as a campaign run: the limits of `cfsr run` (steps, log size) apply.

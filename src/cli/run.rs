@@ -162,6 +162,15 @@ impl RunObserver for Watch {
         Ok(())
     }
 
+    /// Stops on a signal inside a step (the compliant grasp's substeps).
+    fn poll(&mut self, t: f64) -> Result<(), MissionError> {
+        self.t = t;
+        match signals::received() {
+            Some(s) => Err(MissionError::Stopped { by: signals::name(s).to_string() }),
+            None => Ok(()),
+        }
+    }
+
     /// Keeps the sample for `--plot`, `--series`, `--frames` and `--gif`.
     fn sample(&mut self, s: &StepSample) -> Result<(), MissionError> {
         if let Some(record) = self.record.as_mut() {

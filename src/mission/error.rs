@@ -43,7 +43,49 @@ pub enum Divergence {
         /// The bound.
         limit: f64,
     },
+    /// A substep of the compliant grasp failed (docs/capture.md#stability).
+    Grasp {
+        /// What failed.
+        failure: GraspFailure,
+    },
 }
+
+/// How a substep of the compliant grasp failed ([`Divergence::Grasp`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GraspFailure {
+    /// The core refused the substep: a non-finite grasp wrench or state, a degenerate attitude.
+    Refused(crate::core::Error),
+    /// The servicer's or the target's state is not finite after the substep.
+    NonFinite,
+    /// The servicer's or the target's state crossed one of the bounds after the substep.
+    Bound {
+        /// What crossed it, e.g. `target speed`.
+        quantity: &'static str,
+        /// Its value (SI).
+        value: f64,
+        /// The bound (SI).
+        limit: f64,
+        /// The unit of both.
+        unit: &'static str,
+    },
+}
+
+impl fmt::Display for GraspFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Refused(e) => write!(f, "{e}"),
+            Self::NonFinite => f.write_str("the state of servicer and target is not finite"),
+            Self::Bound { quantity, value, limit, unit } => {
+                write!(f, "the {quantity} reached {:.3e} {unit}, beyond {limit:.0e} {unit}", value.abs())
+            }
+        }
+    }
+}
+
+/// The keys that set the compliant grasp's fastest mode, named by a grasp divergence.
+const GRASP_KEYS: &str = "`capture.compliant_dt` too long for `capture.stiffness`, `capture.damping`, \
+     `capture.angular_stiffness`, `capture.angular_damping` on `target.mass`, `target.inertia` and the end-effector \
+     body; reduce capture.compliant_dt or the grasp gains, see docs/capture.md#stability";
 
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -60,6 +102,7 @@ impl fmt::Display for Divergence {
             Self::JointRate { joint, rate, limit } => {
                 write!(f, "joint {joint} moves at {:.3e} rad/s, beyond {limit:.0e} rad/s", rate.abs())
             }
+            Self::Grasp { failure } => write!(f, "a substep of the compliant grasp failed: {failure}"),
         }
     }
 }
@@ -114,6 +157,47 @@ pub enum MissionError {
         steps: f64,
         /// The limit.
         max_steps: f64,
+    },
+    /// `simulation.dt / capture.compliant_dt` is not a countable number of substeps.
+    UncountableSubsteps {
+        /// `simulation.dt` (s).
+        dt_s: f64,
+        /// `capture.compliant_dt` (s).
+        compliant_dt_s: f64,
+        /// The largest substep count a step can have at all.
+        ceiling: f64,
+    },
+    /// The steps plus the compliant grasp's substeps exceed the limit (`MAX_STEPS` unless
+    /// `--allow-large`, docs/reliability.md#limits).
+    CompliantWorkTooLarge {
+        /// `capture.compliant_dt` (s).
+        compliant_dt_s: f64,
+        /// `capture.rigid_after` (s).
+        rigid_after_s: f64,
+        /// `simulation.dt` (s).
+        dt_s: f64,
+        /// Substeps of each compliant step, `ceil(simulation.dt / capture.compliant_dt)`.
+        substeps: f64,
+        /// Steps of the compliant phase.
+        compliant_steps: f64,
+        /// Integration steps of the run, the substeps included.
+        integration_steps: f64,
+        /// The limit.
+        max_steps: f64,
+    },
+    /// The compliant grasp's substep is outside the stability region of RK4 for the grasp
+    /// springs and dampers on the two bodies (docs/capture.md#stability).
+    UnstableGrasp {
+        /// The keys that set the fastest grasp mode and the substep.
+        keys: Vec<&'static str>,
+        /// The substep, `simulation.dt / ceil(simulation.dt / capture.compliant_dt)` (s).
+        substep_s: f64,
+        /// Upper bound of the fastest grasp mode's |λ| (1/s).
+        rate_per_s: f64,
+        /// The largest stable `capture.compliant_dt` (s).
+        max_compliant_dt_s: f64,
+        /// The values behind the bound, as text.
+        detail: String,
     },
     /// The estimated log is larger than the limit (`MAX_LOG_BYTES` unless `--allow-large`).
     LogTooLarge {
@@ -206,9 +290,45 @@ impl fmt::Display for MissionError {
                 log_bytes / 1e9,
                 max_log_bytes / 1e9
             ),
+            Self::UncountableSubsteps { dt_s, compliant_dt_s, ceiling } => write!(
+                f,
+                "scenario: `simulation.dt` / `capture.compliant_dt` = {} s / {} s is not a countable number of substeps (at most {:.0e})",
+                quote_number(*dt_s),
+                quote_number(*compliant_dt_s),
+                ceiling
+            ),
+            Self::CompliantWorkTooLarge {
+                compliant_dt_s,
+                rigid_after_s,
+                dt_s,
+                substeps,
+                compliant_steps,
+                integration_steps,
+                max_steps,
+            } => write!(
+                f,
+                "scenario: the compliant grasp takes `simulation.dt` / `capture.compliant_dt` = {} s / {} s = {substeps:.3e} substeps a step for {compliant_steps:.0} steps (`capture.rigid_after` = {} s): {integration_steps:.3e} integration steps in all exceed the limit of {max_steps:.0e}; raise capture.compliant_dt or shorten capture.rigid_after",
+                quote_number(*dt_s),
+                quote_number(*compliant_dt_s),
+                quote_number(*rigid_after_s),
+            ),
+            Self::UnstableGrasp { keys, substep_s, rate_per_s, max_compliant_dt_s, detail } => {
+                let names: Vec<String> = keys.iter().map(|k| format!("`{k}`")).collect();
+                write!(
+                    f,
+                    "scenario: the compliant grasp is unstable with {}: its fastest mode, up to {rate_per_s:.3e} 1/s ({detail}), needs a substep of at most {:.3e} s, not {} s; set `capture.compliant_dt` <= {:.3e} s or lower the grasp gains (docs/capture.md#stability)",
+                    names.join(", "),
+                    max_compliant_dt_s,
+                    quote_number(*substep_s),
+                    max_compliant_dt_s
+                )
+            }
             Self::UnknownMode { name } => write!(f, "unknown mode {name:?}: expected one of {MODE_NAMES:?}"),
             Self::Step { t_s, source } => write!(f, "step at t = {} s failed: {source}", quote_number(*t_s)),
             Self::Hook { t_s, source } => write!(f, "control hook at t = {} s: {source}", quote_number(*t_s)),
+            Self::Diverged { t_s, cause: cause @ Divergence::Grasp { .. } } => {
+                write!(f, "the run diverged at t = {t_s:.3} s: {cause} (likely {GRASP_KEYS})")
+            }
             Self::Diverged { t_s, cause } => write!(
                 f,
                 "the run diverged at t = {t_s:.3} s: {cause} (likely `simulation.dt` too large for the gains and dynamics; reduce simulation.dt or the gains)"

@@ -54,7 +54,7 @@ impl Mission {
             if run.is_finished() {
                 break;
             }
-            run.advance(hook.as_deref_mut())?;
+            run.advance_polled(hook.as_deref_mut(), &mut |t| observer.poll(t))?;
             if run.is_finished() {
                 break;
             }
@@ -70,6 +70,13 @@ pub trait RunObserver {
     fn step(&mut self, k: usize, steps: usize, t: f64) -> Result<(), MissionError>;
     /// Called on the initial state, every `simulation.log_every` steps and the last.
     fn sample(&mut self, sample: &StepSample) -> Result<(), MissionError>;
+    /// Called inside a step at time `t` (s) that has substeps: before every substep of the
+    /// compliant grasp, which may take many (docs/reliability.md#signals); an error stops the
+    /// run with that error. By default it does nothing: an observer that stops runs in
+    /// [`step`](Self::step) should check the same condition here.
+    fn poll(&mut self, _t: f64) -> Result<(), MissionError> {
+        Ok(())
+    }
     /// Whether the run keeps the per-step [`Series`] for this caller (about 32 bytes a step);
     /// by default it does not, and a run's memory is bounded by what the observer keeps of
     /// its samples.

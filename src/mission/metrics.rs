@@ -4,15 +4,14 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
+use super::capture::CaptureSummary;
+use super::propellant::{propellant_kg, total_mass_kg};
 use super::Scenario;
 use crate::core::{
     control::{BaseReference, ControlOutput},
     Model,
 };
 use crate::sim::Stop;
-
-/// Standard gravity for the rocket equation (m/s²).
-const G0: f64 = 9.80665;
 
 /// What a run achieved (SI units; angles in rad).
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -61,7 +60,17 @@ pub struct Summary {
     pub saturated_fraction: f64,
     /// Capture metrics of a run with a free target (docs/capture.md#summary).
     #[serde(flatten)]
-    pub capture: Option<super::capture::CaptureSummary>,
+    pub capture: Option<CaptureSummary>,
+}
+
+impl Summary {
+    /// Puts a capture's metrics into the summary, whose total propellant is then the sum of
+    /// the three phases (equal to the rocket equation of the total impulse to rounding).
+    pub(super) fn set_capture(&mut self, capture: CaptureSummary) {
+        self.propellant_kg =
+            capture.propellant_approach_kg + capture.propellant_capture_kg + capture.propellant_detumble_kg;
+        self.capture = Some(capture);
+    }
 }
 
 /// Per-step time series: time (s), end-effector error (m), base displacement (m), base force
@@ -113,7 +122,7 @@ impl Metrics {
     /// Metrics of a run of `model` starting in `mode`, thrusters of specific impulse `isp` (s).
     pub fn new(model: &Model, mode: &str, isp: f64) -> Self {
         Self {
-            mass: model.bodies().iter().map(|b| b.mass()).sum(),
+            mass: total_mass_kg(model),
             isp,
             mode: mode.to_owned(),
             start: None,
@@ -221,7 +230,7 @@ impl Metrics {
         m.mode = self.mode.clone();
         m.stop = stop.name().into();
         m.base_delta_v_mps = m.base_force_impulse_ns / self.mass;
-        m.propellant_kg = self.mass * (1.0 - (-m.base_delta_v_mps / (self.isp * G0)).exp());
+        m.propellant_kg = propellant_kg(self.mass, self.isp, m.base_force_impulse_ns);
         m.saturated_fraction = if self.steps == 0 { 0.0 } else { self.saturated_steps as f64 / self.steps as f64 };
         (self.summary, self.series)
     }

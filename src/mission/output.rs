@@ -114,6 +114,16 @@ impl RunObserver for Logger<'_> {
         Ok(log_sample(&mut self.log, s)?)
     }
 
+    /// The caller's poll, then a flush if one is due (a long step still flushes the log).
+    fn poll(&mut self, t: f64) -> Result<(), MissionError> {
+        self.inner.poll(t)?;
+        if self.flushed.elapsed() >= FLUSH_INTERVAL {
+            self.log.flush()?;
+            self.flushed = Instant::now();
+        }
+        Ok(())
+    }
+
     /// Whether the caller wants the series.
     fn wants_series(&self) -> bool {
         self.inner.wants_series()

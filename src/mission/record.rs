@@ -267,6 +267,11 @@ impl super::RunObserver for Recorder<'_> {
         Ok(())
     }
 
+    /// The inner observer's poll.
+    fn poll(&mut self, t: f64) -> Result<(), super::MissionError> {
+        self.inner.poll(t)
+    }
+
     /// Whether the inner observer wants the series.
     fn wants_series(&self) -> bool {
         self.inner.wants_series()

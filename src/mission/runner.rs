@@ -120,6 +120,7 @@ impl Mission {
                 return Err(MissionError::JointCount { key: "arm.joint_targets", expected: n, got: targets.len() });
             }
         }
+        super::grasp_stability::check_grasp_stability(scenario, &model, end_effector)?;
         Ok(Self { scenario: scenario.clone(), model, environment, end_effector, base, target, q0 })
     }
 

@@ -5,11 +5,11 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::capture::Capture;
-use super::limits::{MAX_BASE_DISTANCE_M, MAX_BASE_RATE_RADPS, MAX_BASE_SPEED_MPS, MAX_JOINT_RATE};
-use super::{Divergence, Metrics, Mission, MissionError, Series, Summary, MODE_NAMES};
+use super::limits::divergence;
+use super::{Metrics, Mission, MissionError, Series, Summary, MODE_NAMES};
 use crate::core::{
     control::{joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, Pd, Pose},
-    dynamics::{arm_reaction_on_base, ExternalForces, RootMotion},
+    dynamics::{aba, arm_reaction_on_base, ExternalForces, RootMotion},
     integrate::{ForceProvider, StageForces},
     kinematics::forward_kinematics,
     orbit::Environment,
@@ -132,8 +132,10 @@ pub struct MissionRun {
     stop: Option<Stop>,
     evaluation: Option<Evaluation>,
     capture: Option<Capture>,
-    /// The configuration when the grasp engaged (joints held from then on).
-    q_contact: Option<Vec<f64>>,
+    /// The configuration whose joints the arm holds once the grasp engaged: the one at
+    /// engagement, then the one at rigidification (the stack starts its detumble from rest in
+    /// the joints, not from the compliant phase's drift, docs/capture.md#detumbling).
+    q_hold: Option<Vec<f64>>,
     /// The servicer + target model once rigid.
     stack: Option<Box<Model>>,
 }
@@ -161,23 +163,6 @@ fn check_mode(name: &str) -> Result<(), MissionError> {
     } else {
         Err(MissionError::UnknownMode { name: name.to_owned() })
     }
-}
-
-/// The first physical bound (`docs/reliability.md#divergence`) that the state `q`, `v` crosses.
-fn divergence(q: &[f64], v: &[f64]) -> Option<Divergence> {
-    let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
-    let (distance_m, speed_mps, rate_radps) = (norm(&q[..3]), norm(&v[..3]), norm(&v[3..6]));
-    if distance_m > MAX_BASE_DISTANCE_M {
-        return Some(Divergence::BaseDistance { distance_m, limit_m: MAX_BASE_DISTANCE_M });
-    }
-    if speed_mps > MAX_BASE_SPEED_MPS {
-        return Some(Divergence::BaseSpeed { speed_mps, limit_mps: MAX_BASE_SPEED_MPS });
-    }
-    if rate_radps > MAX_BASE_RATE_RADPS {
-        return Some(Divergence::BaseRate { rate_radps, limit_radps: MAX_BASE_RATE_RADPS });
-    }
-    let (joint, rate) = v[6..].iter().copied().enumerate().find(|(_, r)| r.abs() > MAX_JOINT_RATE)?;
-    Some(Divergence::JointRate { joint, rate, limit: MAX_JOINT_RATE })
 }
 
 impl MissionRun {
@@ -215,7 +200,7 @@ impl MissionRun {
         let capture = Capture::new(&mission)?;
         Ok(Self {
             capture,
-            q_contact: None,
+            q_hold: None,
             stack: None,
             mode_override: mode_override.map(str::to_owned),
             sim,
@@ -330,8 +315,8 @@ impl MissionRun {
         }
         if let Some(c) = self.capture.as_mut() {
             c.command_gripper(t, model, &mut self.data, (q, v), mission.end_effector())?;
-            if c.is_compliant() && self.q_contact.is_none() {
-                self.q_contact = Some(q.to_vec());
+            if c.is_compliant() && self.q_hold.is_none() {
+                self.q_hold = Some(q.to_vec());
                 self.hold = base_pose(q)?;
             }
         }
@@ -341,11 +326,11 @@ impl MissionRun {
         };
         let mut controller = mission.controller(t, &self.mode, self.hold, self.reach_from, &self.joints0, &target)?;
         let joints = Pd::critical(mission.scenario.gains.joints_wn);
-        let detumble = match (&self.capture, &self.q_contact) {
+        let detumble = match (&self.capture, &self.q_hold) {
             (Some(c), Some(q_c)) => c.detumble(model, q_c, joints, mission.limits())?,
             _ => None,
         };
-        let law = match (detumble, &self.q_contact) {
+        let law = match (detumble, &self.q_hold) {
             (Some(d), _) if self.mode == "controlled_floating" => Law::Detumble(d),
             (Some(_), Some(q_c)) => {
                 let held: Vec<f64> = (0..model.n_joints()).map(|k| joint_angle(model, q_c, k)).collect();
@@ -359,12 +344,13 @@ impl MissionRun {
         let data = &mut self.data;
         let mut forces = StageForces::default();
         let (mut out, shared) = law.compute(model, data, provider, t, q, v, zero, &mut forces)?;
+        let hooked = hook.is_some();
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
         }
-        // The arm's reaction on the base, from the RNEA of the accelerations just commanded, with
-        // the environment's action at this state (the controller's when it evaluated it).
-        let accel = data.ddq;
+        // The arm's reaction on the base, from the RNEA of the accelerations the command makes,
+        // with the environment's action at this state (the controller's when it evaluated it).
+        let mut accel = data.ddq;
         forward_kinematics(model, data, q)?;
         // Read before the RNEA overwrites the kinematics (the servicer alone once rigidified).
         let end_effector_now = self.stack.is_none().then(|| mission.end_effector_of(data));
@@ -375,7 +361,23 @@ impl MissionRun {
                 None => RootMotion::INERTIAL,
             };
         }
+        // The compliant grasp pulls on the end effector: the arm carries that wrench too.
+        let grasp_now = match self.capture.as_ref() {
+            Some(c) => c.grasp_wrench_now(model, &mut self.control_data, (q, v), mission.end_effector())?,
+            None => None,
+        };
+        if let Some(w) = &grasp_now {
+            let frame = model.frames().get(mission.end_effector());
+            let body = frame.ok_or(crate::core::Error::UnknownFrame { index: mission.end_effector() })?.body;
+            forces.fext.add_in_reference_frame(model, data, body, &w.point_t, &-w.force_t, &-w.torque_t)?;
+        }
         let (root, fext) = (&forces.root, &forces.fext);
+        if out.saturated || hooked || grasp_now.is_some() {
+            // A limited or changed command, or a grasp the law does not see: the accelerations
+            // the command makes, not the ones asked for.
+            aba(model, data, q, v, &out.tau[..model.nv()], root, Some(fext))?;
+            accel = data.ddq;
+        }
         let arm_reaction_b =
             arm_reaction_on_base(model, data, q, v, &accel.as_slice()[..model.nv()], root, Some(fext))?;
         let end_effector_t = match end_effector_now {
@@ -405,6 +407,7 @@ impl MissionRun {
         if let Some(c) = self.capture.as_mut() {
             let force_n = out.tau[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
             c.record((t, if last { 0.0 } else { dt }), force_n, model, &mut self.control_data, (q, v))?;
+            c.record_load(&arm_reaction_b);
         }
         if last {
             self.stop = Some(Stop::Duration);
@@ -434,7 +437,18 @@ impl MissionRun {
     /// (evaluated at the RK4 stage times, `hook` after it). A non-finite result ends the run
     /// and leaves the last finite state; a failed step, or one that leaves the physical bounds
     /// ([`MissionError::Diverged`]), leaves the state unchanged.
-    pub fn advance(&mut self, mut hook: Option<&mut ControlHook<'_>>) -> Result<(), MissionError> {
+    pub fn advance(&mut self, hook: Option<&mut ControlHook<'_>>) -> Result<(), MissionError> {
+        self.advance_polled(hook, &mut |_| Ok(()))
+    }
+
+    /// [`advance`](Self::advance), calling `poll(t)` before every substep of a step of the
+    /// compliant grasp (docs/reliability.md#signals): an error of `poll` ends the step at once
+    /// with that error, the state unchanged.
+    pub fn advance_polled(
+        &mut self,
+        mut hook: Option<&mut ControlHook<'_>>,
+        poll: &mut dyn FnMut(f64) -> Result<(), MissionError>,
+    ) -> Result<(), MissionError> {
         let Some(e) = self.evaluation.take().filter(|_| self.stop.is_none()) else {
             return Err(MissionError::NotEvaluated);
         };
@@ -463,13 +477,16 @@ impl MissionRun {
                 let mut scratch = StageForces::default();
                 let mut plain =
                     |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| law(t, q, v, tau, &mut scratch).map(|_| ());
-                c.step_compliant(&mut self.sim, self.environment.as_ref(), self.mission.end_effector(), &mut plain)
+                let ee = self.mission.end_effector();
+                c.step_compliant(&mut self.sim, self.environment.as_ref(), ee, &mut plain, poll)
             }
-            None => self.sim.step_sharing(&mut law).map(|()| false),
-        }
-        .map_err(|source| MissionError::Step { t_s: t, source })?;
+            None => {
+                self.sim.step_sharing(&mut law).map(|()| false).map_err(|source| MissionError::Step { t_s: t, source })
+            }
+        }?;
         if rigidified {
             self.stack = Some(Box::new(self.sim.model().clone()));
+            self.q_hold = Some(self.sim.q().to_vec());
         }
         if let Some(c) = self.capture.as_mut().filter(|_| !compliant) {
             c.step_free(t, self.sim.dt()).map_err(|source| MissionError::Step { t_s: t, source })?;
@@ -496,15 +513,18 @@ impl MissionRun {
     pub fn summary(&self) -> (Summary, Option<Series>) {
         let (mut summary, series) =
             self.metrics.clone().finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration));
-        summary.capture = self.capture.as_ref().map(|c| c.summary().clone());
+        if let Some(c) = &self.capture {
+            summary.set_capture(c.summary());
+        }
         (summary, series)
     }
 
     /// The summary and series (if kept), consuming the run.
     pub fn finish(self) -> (Summary, Option<Series>) {
-        let capture = self.capture.as_ref().map(|c| c.summary().clone());
         let (mut summary, series) = self.metrics.finish(&self.mission.scenario, self.stop.unwrap_or(Stop::Duration));
-        summary.capture = capture;
+        if let Some(c) = &self.capture {
+            summary.set_capture(c.summary());
+        }
         (summary, series)
     }
 }

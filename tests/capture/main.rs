@@ -6,5 +6,7 @@
 mod common;
 mod free_target;
 mod grasp;
+mod limits;
+mod loads;
 mod mission;
 mod stack_urdf;

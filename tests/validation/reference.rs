@@ -62,6 +62,8 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
     s.output.mcap = Some("run.mcap".into());
     s.target.dynamics = "free".into();
     s.capture.close_time = Some(45.0);
+    s.capture.load_limit_force = Some(20.0);
+    s.capture.load_limit_torque = Some(20.0);
     s.robot.bodies.insert(
         "base".into(),
         BodyOverride { mass: Some(500.0), com: Some([0.0; 3]), inertia: Some([100.0, 110.0, 120.0, 0.0, 0.0, 0.0]) },

@@ -47,6 +47,11 @@ impl RunObserver for SignalCheck<'_> {
         })
     }
 
+    /// The same signal check inside a step (the compliant grasp's substeps).
+    fn poll(&mut self, t: f64) -> Result<(), MissionError> {
+        self.step(0, 0, t)
+    }
+
     /// Keeps the servicer state of the sample, and the sample when a table was asked for.
     fn sample(&mut self, sample: &StepSample) -> Result<(), MissionError> {
         self.t.push(sample.t);

@@ -108,6 +108,12 @@ pub const TASK_NAMES: [&str; 3] = ["grasp", "hold", "joints"];
 /// fastest loop (checked when a scenario is loaded).
 pub const MAX_STEP_TIMES_RATE: f64 = 0.5;
 
+/// The largest `h |λ|` admitted for the compliant grasp's fastest mode `λ` at substep `h`
+/// (docs/capture.md#stability, checked when a mission is built): RK4's stability region holds the half-disk `|z| <= 2.6` of the
+/// left half-plane (its boundary is nearest the origin, at 2.62, about 122° from the positive real
+/// axis), and 2 leaves a margin of 23 % for what the bound of `|λ|` leaves out.
+pub const MAX_GRASP_STEP_TIMES_RATE: f64 = 2.0;
+
 const fn real(min: Limit, max: Limit) -> Kind {
     Kind::Real { min, max }
 }
@@ -136,6 +142,10 @@ const MAX_TIME_S: f64 = 1.0e7;
 const MAX_JOINT: f64 = 1.0e3;
 /// Largest target angular velocity component, rad/s.
 const MAX_SPIN: f64 = 10.0;
+/// Lightest free target (kg): 1 g, below any object a gripper captures (docs/capture.md#stability).
+const MIN_TARGET_MASS_KG: f64 = 1.0e-3;
+/// Smallest moment of a free target (kg m²): a 1 g body 1 cm across has about 2e-8.
+const MIN_TARGET_MOMENT_KG_M2: f64 = 1.0e-9;
 /// Full turn, rad.
 const TURN: f64 = core::f64::consts::TAU;
 
@@ -230,8 +240,13 @@ pub const FIELDS: &[Field] = &[
         "",
         "Kinematic tumble at the constant `target.angular_velocity`, or a free rigid body under the environment.",
     ),
-    field("target.mass", real(Gt(0.0), Ge(1.0e7)), "kg", "Mass of the free target."),
-    field("target.inertia", vec3(Gt(0.0), Ge(1.0e9)), "kg m^2", "Moments `[Ixx, Iyy, Izz]` about the target CoM, body axes."),
+    field("target.mass", real(Ge(MIN_TARGET_MASS_KG), Ge(1.0e7)), "kg", "Mass of the free target."),
+    field(
+        "target.inertia",
+        vec3(Ge(MIN_TARGET_MOMENT_KG_M2), Ge(1.0e9)),
+        "kg m^2",
+        "Moments `[Ixx, Iyy, Izz]` about the target CoM, body axes.",
+    ),
     field(
         "target.inertia_products",
         vec3(Ge(-1.0e9), Ge(1.0e9)),
@@ -258,6 +273,20 @@ pub const FIELDS: &[Field] = &[
     field("capture.compliant_dt", real(Gt(0.0), Ge(1.0)), "s", "Largest integration substep of the compliant grasp."),
     field("capture.detumble_gain", real(Gt(0.0), Ge(MAX_RATE)), "1/s", "Base velocity gain of the controlled-floating detumble."),
     field("capture.detumbled_rate", real(Gt(0.0), Ge(MAX_SPIN)), "rad/s", "Stack angular rate below which it counts as detumbled."),
+    optional(
+        "capture.load_limit_force",
+        real(Gt(0.0), Ge(1.0e9)),
+        "N",
+        "unlimited",
+        "Largest force of the arm on the base once the grasp engaged; the post-grasp law scales its motion to stay within it.",
+    ),
+    optional(
+        "capture.load_limit_torque",
+        real(Gt(0.0), Ge(1.0e9)),
+        "N m",
+        "unlimited",
+        "Largest moment of the arm on the base (about the base origin) once the grasp engaged.",
+    ),
     field("mode.initial", Kind::Choice(&MODE_NAMES), "", "Operation mode at t = 0."),
     field("mode.switches[].t", real(Ge(0.0), Ge(MAX_TIME_S)), "s", "Time of a mode switch (switches in time order)."),
     field("mode.switches[].mode", Kind::Choice(&MODE_NAMES), "", "Mode from that time on."),

@@ -16,7 +16,9 @@ use serde::{Deserialize, Serialize};
 
 pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
 pub use error::ScenarioError;
-pub use fields::{Field, Kind, Limit, FIELDS, MAX_STEP_TIMES_RATE, MODE_NAMES, TARGET_DYNAMICS, TASK_NAMES};
+pub use fields::{
+    Field, Kind, Limit, FIELDS, MAX_GRASP_STEP_TIMES_RATE, MAX_STEP_TIMES_RATE, MODE_NAMES, TARGET_DYNAMICS, TASK_NAMES,
+};
 pub use reference::scenario_reference_markdown;
 
 /// Largest scenario file or text accepted, in bytes.
@@ -200,6 +202,10 @@ pub struct CaptureSpec {
     pub detumble_gain: f64,
     /// Stack rate counted as detumbled (rad/s).
     pub detumbled_rate: f64,
+    /// Largest force of the arm on the base once the grasp engaged (N); `None`: no limit.
+    pub load_limit_force: Option<f64>,
+    /// Largest moment of the arm on the base once the grasp engaged (N m); `None`: no limit.
+    pub load_limit_torque: Option<f64>,
 }
 
 impl Default for CaptureSpec {
@@ -219,6 +225,8 @@ impl Default for CaptureSpec {
             compliant_dt: 5e-4,
             detumble_gain: 0.2,
             detumbled_rate: 0.01f64.to_radians(),
+            load_limit_force: None,
+            load_limit_torque: None,
         }
     }
 }

@@ -8,6 +8,7 @@ use toml::Value;
 use super::check::{names_text, range_text};
 use super::fields::{Field, Kind, FIELDS, MAX_STEP_TIMES_RATE};
 use super::{Scenario, MAX_SCENARIO_BYTES};
+use crate::mission::MAX_GRASP_STEP_TIMES_RATE;
 
 /// The default value of `key` in the built-in scenario, as TOML text.
 fn default_text(defaults: &Value, field: &Field) -> String {
@@ -89,7 +90,13 @@ pub fn scenario_reference_markdown() -> String {
          `gains.task`).\n\
          - `arm.reach_end` >= `arm.reach_start`; `base.end_time` >= `base.start_time`; mode switches in time order.\n\
          - `arm.task = \"joints\"` needs `arm.joint_targets`, with as many entries as `arm.initial_joints` when both \
-         are given; the robot's joint count is checked when the mission is built.\n"
+         are given; the robot's joint count is checked when the mission is built.\n\
+         - With a free target and `capture.close_time`, the compliant grasp's substep must resolve its fastest mode, \
+         set by `capture.stiffness`, `capture.damping`, `capture.angular_stiffness`, `capture.angular_damping`, \
+         `target.mass`, `target.inertia` and the end-effector body: `capture.compliant_dt` <= \
+         {MAX_GRASP_STEP_TIMES_RATE} / the bound of that mode's rate, checked when the mission is built \
+         ([capture](capture.md#stability)); the substeps count against the step limit \
+         ([reliability](reliability.md#limits)).\n"
     );
     out
 }
