@@ -54,13 +54,16 @@ CFSR_MCAP="$PWD/target/cfsr_run.mcap" CFSR_BIN="$PWD/target/release/cfsr" .venv/
 target/release/cfsr compare-modes --plot target/compare_modes.svg
 target/release/cfsr run --scenario capture-detumble --quiet --mcap target/capture_detumble.mcap
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/mission/check_capture_mcap.py
+CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/capture/check_loads_pinocchio.py   # arm loads of the capture against Pinocchio
 
 step "CLI reliability: closed pipes and full disks, SIGINT/SIGTERM/SIGKILL during runs, output path rules, run limits, streaming eval (docs/reliability.md)"
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/cli
 
-step "campaigns: the 1000-run example campaign (runs.parquet, summary.json, report.html), read back with pyarrow; SIGKILL then --resume, SIGINT, flat memory in runs (docs/campaigns.md)"
+step "campaigns: the 1000-run example campaigns, prescribed and free-target capture (runs.parquet, summary.json, report.html), read back with pyarrow; SIGKILL then --resume, SIGINT, flat memory in runs (docs/campaigns.md)"
 rm -rf target/campaign-example
 target/release/cfsr campaign examples/campaigns/capture_dispersions.toml --out target/campaign-example --quiet
+rm -rf target/campaign-free-example   # the free-target capture (grasp, rigidification, detumble): compared with Dask bit for bit in tests/campaign_py
+target/release/cfsr campaign examples/campaigns/capture_free_dispersions.toml --out target/campaign-free-example --quiet
 .venv/bin/python -c "import pyarrow.parquet as pq, json; assert pq.read_table('target/campaign-example/runs.parquet').column('run').to_pylist() == list(range(1000)); print(json.load(open('target/campaign-example/summary.json'))['success_rate_ci95'])"
 CFSR_BIN="$PWD/target/release/cfsr" .venv/bin/python -m pytest -q tests/campaign
 
@@ -68,8 +71,8 @@ step "Python package: one wheel (maturin, abi3) into .venv and a clean venv with
 tests/packaging/check_wheel.sh
 .venv/bin/python -m pytest -q -o faulthandler_timeout=300 tests/python   # a test stuck for 5 min prints every thread's stack
 
-step "campaigns from Python: cfsr campaign, cfsr.campaign.run on threads and on a two-process Dask LocalCluster give the same rows; a SIGKILLed worker loses no run (docs/campaigns.md#python-and-dask)"
-CFSR_BIN="$PWD/target/release/cfsr" CFSR_EXAMPLE_OUT="$PWD/target/campaign-example" .venv/bin/python -m pytest -q tests/campaign_py
+step "campaigns from Python: cfsr campaign, cfsr.campaign.run on threads and on a two-process Dask LocalCluster give the same rows; the 1000-run free-target capture campaign on Dask equals the CLI bit for bit; a SIGKILLed worker loses no run (docs/campaigns.md#python-and-dask)"
+CFSR_BIN="$PWD/target/release/cfsr" CFSR_EXAMPLE_OUT="$PWD/target/campaign-example" CFSR_FREE_CAPTURE_OUT="$PWD/target/campaign-free-example" .venv/bin/python -m pytest -q tests/campaign_py
 
 step "examples: Rust (release), Python scripts, every scenario file with cfsr run, the notebook executed headless"
 CFSR_BIN="$PWD/target/release/cfsr" PYTHON=.venv/bin/python tests/examples/run_examples.sh

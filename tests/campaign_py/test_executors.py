@@ -3,6 +3,7 @@ same rows (bit for bit, all columns but wall_s), a worker killed mid-campaign lo
 duplicates no run, `python -m cfsr campaign --scheduler` writes the CLI's files, and invalid
 campaigns raise errors naming their key."""
 
+import hashlib
 import json
 import os
 import signal
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
@@ -191,6 +193,100 @@ def test_example_campaign_on_dask_equals_the_cli_rows(client, tmp_path):
     on_dask = cfsr.campaign.run(example, client=client, out=tmp_path / "dask")
     assert_same_rows(rows, on_dask)
     assert_same_rows(rows, pq.read_table(tmp_path / "dask" / "runs.parquet").to_pandas())
+
+
+def assert_same_tables_bit_for_bit(a: pa.Table, b: pa.Table, skip=("wall_s",)):
+    """Same schema (footers aside) and, in every column but `skip`, the same values: floats by
+    their 64 bits (a NaN equals only the same NaN), nulls at the same rows."""
+    assert a.schema.remove_metadata() == b.schema.remove_metadata()
+    assert a.num_rows == b.num_rows
+    for field in a.schema:
+        if field.name in skip:
+            continue
+        x, y = a.column(field.name), b.column(field.name)
+        assert x.is_null().to_pylist() == y.is_null().to_pylist(), field.name
+        if pa.types.is_floating(field.type):
+            bits = [c.fill_null(0.0).to_numpy(zero_copy_only=False).view(np.uint64) for c in (x, y)]
+            differ = np.flatnonzero(bits[0] != bits[1])
+            assert differ.size == 0, f"{field.name}: {differ.size} rows differ, first {differ[:5].tolist()}"
+        else:
+            assert x.to_pylist() == y.to_pylist(), field.name
+
+
+def rows_sha256(table: pa.Table, skip=()) -> str:
+    """The row checksum of a table's footer (`cfsr.rows.sha256`, src/campaign/identity.rs),
+    recomputed: per value a type tag and its little-endian bytes (floats by their bits, text
+    with its length), 0xff after each row; `skip` leaves columns out."""
+    tags = {"double": 0, "int64": 1, "uint64": 2, "bool": 3, "string": 4}
+    columns = []
+    for field in table.schema:
+        if field.name in skip:
+            continue
+        column = table.column(field.name)
+        assert column.null_count == 0, field.name
+        tag = tags[str(field.type)]
+        if tag == 4:
+            columns.append([b"\x04" + len(s).to_bytes(8, "little") + s for s in (v.encode() for v in column.to_pylist())])
+        elif tag == 3:
+            columns.append([bytes([3, int(v)]) for v in column.to_pylist()])
+        else:
+            raw = column.to_numpy(zero_copy_only=False).astype({0: "<f8", 1: "<i8", 2: "<u8"}[tag])
+            columns.append([bytes([tag]) + raw[i : i + 1].tobytes() for i in range(len(raw))])
+    digest = hashlib.sha256()
+    for row in zip(*columns):
+        digest.update(b"".join(row) + b"\xff")
+    return f"{table.num_rows}:{digest.hexdigest()}"
+
+
+def test_free_capture_campaign_on_dask_equals_the_cli_bit_for_bit(client, tmp_path):
+    """Issue 30: the 1000-run campaign of a FREE target (grasp, rigidification, detumble:
+    examples/campaigns/capture_free_dispersions.toml) on the two-process Dask cluster gives
+    the rows of `cfsr campaign` bit for bit: every column but wall_s (the only one that
+    measures the execution), floats by their bits. Both tables carry the same campaign
+    identity, each footer's row checksum is that of its own rows, and without wall_s the two
+    checksums are equal. The CLI's rows come from CFSR_FREE_CAPTURE_OUT (the test command's
+    run of the example) or are computed here."""
+    example = ROOT / "examples" / "campaigns" / "capture_free_dispersions.toml"
+    out = os.environ.get("CFSR_FREE_CAPTURE_OUT")
+    if out is None:
+        out = tmp_path / "cli"
+        done = cli(["campaign", str(example), "--out", str(out), "--quiet"], timeout=900)
+        assert done.returncode == 0, done.stderr
+    cli_dir, dask_dir = Path(out), tmp_path / "dask"
+    expected = pq.read_table(cli_dir / "runs.parquet")
+    assert expected.column("run").to_pylist() == list(range(1000))
+
+    on_dask = cfsr.campaign.run(example, client=client, out=dask_dir)
+    written = pq.read_table(dask_dir / "runs.parquet")
+    assert_same_tables_bit_for_bit(expected, written)
+    assert_same_rows(expected.to_pandas(), on_dask)
+    for table in (expected, written):  # wall_s: measured, so only plausible
+        wall = table.column("wall_s").to_numpy()
+        assert np.isfinite(wall).all() and (wall > 0).all()
+
+    # The runs are free-target captures judged on the capture metrics, not a vacuous table.
+    rows = expected.to_pandas()
+    assert set(rows["status"]) == {"ok"}
+    assert (rows["captured"] == 1.0).mean() > 0.9
+    assert 0 < rows["success"].sum() <= 1000
+    conditions = (
+        (rows["captured"] == 1.0)
+        & (rows["final_stack_rate_deg_s"] <= 0.015)
+        & (rows["peak_grasp_force_n"] <= 15.0)
+        & (rows["propellant_kg"] <= 0.05)
+    )
+    assert list(rows["success"]) == list(conditions)
+
+    # Identity and checksums (docs/campaigns.md#identity-lock-and-checksums).
+    footers = [pq.read_metadata(d / "runs.parquet").metadata for d in (cli_dir, dask_dir)]
+    summaries = [json.loads((d / "summary.json").read_text()) for d in (cli_dir, dask_dir)]
+    identities = {f[b"cfsr.campaign.identity"].decode() for f in footers} | {s["identity"] for s in summaries}
+    assert len(identities) == 1 and len(identities.pop()) == 64
+    for footer, table in zip(footers, (expected, written)):
+        assert footer[b"cfsr.rows.sha256"].decode() == rows_sha256(table)
+    assert rows_sha256(expected, skip=("wall_s",)) == rows_sha256(written, skip=("wall_s",))
+    # The summary is computed by the same Rust code from the same rows.
+    assert summaries[0] == summaries[1]
 
 
 def test_python_parts_are_the_cli_format_and_resume_flies_only_the_rest(reference, tmp_path):
