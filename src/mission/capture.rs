@@ -165,7 +165,6 @@ pub(super) struct Capture {
     data_t: Box<Data>,
     /// Workspace of the servicer in the compliant substeps.
     data_s: Box<Data>,
-    wrench: Option<GraspWrench>,
     /// The fields not derived from the phase (the final rate).
     summary: CaptureSummary,
 }
@@ -250,7 +249,6 @@ impl Capture {
             step: 0,
             data_t: Box::new(Data::new()),
             data_s: Box::new(Data::new()),
-            wrench: None,
             summary: CaptureSummary { within_load_limit: true, ..CaptureSummary::default() },
         }))
     }
@@ -298,11 +296,6 @@ impl Capture {
         v: &[f64],
     ) -> Result<Vector3<f64>, Error> {
         Ok(self.state(model, data, q, v)?.placement().act_point(&self.fixture.point_c))
-    }
-
-    /// The last grasp wrench on the target (point, force, torque; T axes), while engaged.
-    pub(super) fn wrench(&self) -> Option<&GraspWrench> {
-        self.wrench.as_ref()
     }
 
     /// The summary so far: the outcome, times, peaks and propellants derived from the phase.
@@ -520,7 +513,7 @@ impl Capture {
         // Substeps resolve the stiff grasp on the light wrist (`substeps` is countable,
         // `limits::step_count`).
         let h = dt / self.substeps as f64;
-        let (mut wrench, mut slipped) = (None, false);
+        let mut slipped = false;
         {
             let model = sim.model();
             let provider = environment.map(|e| e as &dyn ForceProvider);
@@ -569,7 +562,6 @@ impl Capture {
                 engaged.peak_torque_nm = engaged.peak_torque_nm.max(w.torque_t.norm());
                 // A slip releases the target at the end of this step.
                 slipped |= w.exceeds(&self.spring);
-                wrench = Some(w);
             }
         }
         let (q, v) = (&q[..nq], &v[..nv]);
@@ -578,7 +570,6 @@ impl Capture {
         if slipped {
             sim.reset(q, v, t + dt).map_err(step_error)?;
             self.phase = Phase::Slipped { engaged };
-            self.wrench = None;
             return Ok(false);
         }
         // Whole compliant steps flown, this one included.
@@ -592,12 +583,10 @@ impl Capture {
             *sim = rigid;
             let since_step = self.step + 1;
             self.phase = Phase::Rigid { target_frame: stack.target_frame, engaged, since_step, detumbled_step: None };
-            self.wrench = None;
             return Ok(true);
         }
         sim.reset(q, v, t + dt).map_err(step_error)?;
         self.phase = Phase::Compliant { grasp, engaged, since_step };
-        self.wrench = wrench;
         Ok(false)
     }
 }

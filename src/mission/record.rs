@@ -38,6 +38,9 @@ pub struct RecordedStep {
     pub q_target_xyzw: [f64; 4],
     /// Arm reaction on the base: force (N), moment about the base origin (N m), base axes.
     pub arm_reaction_b: [f64; 6],
+    /// Compliant grasp's wrench on the target, force (N) and moment about the end-effector
+    /// origin (N m), LVLH axes; zero while the grasp is not compliant.
+    pub grasp_wrench_t: [f64; 6],
 }
 
 impl RecordedStep {
@@ -61,6 +64,10 @@ impl RecordedStep {
             r_target_t_m: s.target.as_ref().map_or([0.0; 3], |b| b.position_t().into()),
             q_target_xyzw: [a.x, a.y, a.z, a.w],
             arm_reaction_b: s.arm_reaction_b,
+            grasp_wrench_t: s.grasp_wrench.map_or([0.0; 6], |w| {
+                let (f, n) = (w.force_t, w.torque_t);
+                [f.x, f.y, f.z, n.x, n.y, n.z]
+            }),
         }
     }
 
@@ -109,6 +116,8 @@ enum Quantity {
     Target(usize),
     /// Arm reaction component.
     ArmReaction(usize),
+    /// Grasp wrench component.
+    GraspWrench(usize),
     /// Base displacement from the first step.
     BaseDisplacement,
     /// Base rotation angle from the first step.
@@ -175,6 +184,8 @@ impl RunRecord {
         );
         c.extend(xyz("arm_reaction_force_B", "N", Quantity::ArmReaction));
         c.extend(xyz("arm_reaction_torque_B", "Nm", |k| Quantity::ArmReaction(3 + k)));
+        c.extend(xyz("grasp_force_T", "N", Quantity::GraspWrench));
+        c.extend(xyz("grasp_torque_T", "Nm", |k| Quantity::GraspWrench(3 + k)));
         c.push(("base_displacement_m".into(), Quantity::BaseDisplacement));
         c.push(("base_rotation_rad".into(), Quantity::BaseRotation));
         RunRecord { columns: c, joint_names: names, steps: Vec::new() }
@@ -214,6 +225,7 @@ impl RunRecord {
             Quantity::TargetPosition(k) => step.r_target_t_m[k],
             Quantity::Target(k) => step.q_target_xyzw[k],
             Quantity::ArmReaction(k) => step.arm_reaction_b[k],
+            Quantity::GraspWrench(k) => step.grasp_wrench_t[k],
             Quantity::BaseDisplacement => (step.r_base_t_m() - first.r_base_t_m()).norm(),
             Quantity::BaseRotation => first.base_attitude().angle_to(&step.base_attitude()),
         }

@@ -45,7 +45,7 @@ pub struct StepSample<'a> {
     pub arm_reaction_b: [f64; 6],
     /// The free target's state (`None` with a prescribed target), docs/capture.md.
     pub target: Option<BodyState>,
-    /// The compliant grasp's wrench on the target while it is engaged (T axes).
+    /// The compliant grasp's wrench on the target at this state while it is engaged (T axes).
     pub grasp_wrench: Option<GraspWrench>,
     /// The robot (with the target merged into the end-effector body once captured).
     pub model: &'a Model,
@@ -107,6 +107,7 @@ struct Evaluation {
     end_effector_t: Vector3<f64>,
     grasp_point_t: Vector3<f64>,
     arm_reaction_b: [f64; 6],
+    grasp_wrench: Option<GraspWrench>,
 }
 
 /// A scenario being flown: the simulator state, the mode in force, and the metrics so far.
@@ -400,9 +401,8 @@ impl MissionRun {
             series.target_quaternion_xyzw.push([q_tc.x, q_tc.y, q_tc.z, q_tc.w]);
             series.target_velocity_mps.push(b.velocity_t().into());
             series.target_angular_velocity_radps.push(b.angular_velocity_t().into());
-            let wrench = self.capture.as_ref().and_then(|c| c.wrench());
-            series.grasp_force_n.push(wrench.map_or([0.0; 3], |w| w.force_t.into()));
-            series.grasp_torque_nm.push(wrench.map_or([0.0; 3], |w| w.torque_t.into()));
+            series.grasp_force_n.push(grasp_now.map_or([0.0; 3], |w| w.force_t.into()));
+            series.grasp_torque_nm.push(grasp_now.map_or([0.0; 3], |w| w.torque_t.into()));
         }
         if let Some(c) = self.capture.as_mut() {
             let force_n = out.tau[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -412,7 +412,15 @@ impl MissionRun {
         if last {
             self.stop = Some(Stop::Duration);
         }
-        let e = self.evaluation.insert(Evaluation { law, target, out, end_effector_t, grasp_point_t, arm_reaction_b });
+        let e = self.evaluation.insert(Evaluation {
+            law,
+            target,
+            out,
+            end_effector_t,
+            grasp_point_t,
+            arm_reaction_b,
+            grasp_wrench: grasp_now,
+        });
         Ok(StepSample {
             t,
             q: self.sim.q(),
@@ -426,7 +434,7 @@ impl MissionRun {
                 None => self.mission.target().attitude(t),
             },
             target: e.target,
-            grasp_wrench: self.capture.as_ref().and_then(|c| c.wrench().copied()),
+            grasp_wrench: e.grasp_wrench,
             arm_reaction_b: e.arm_reaction_b,
             model: self.stack.as_deref().unwrap_or(self.mission.model()),
             data: &self.data,

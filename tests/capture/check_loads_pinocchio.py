@@ -15,18 +15,18 @@ moment about the base origin, base axes, docs/cli.md#run-outputs) with Pinocchio
   sample (Pinocchio's forward kinematics of the servicer and the logged `target_r_T`,
   `target_q_TL`), docs/capture.md#rigidification.
 
-For each sample before contact (servicer) and from rigidification on (stack) the realised
-acceleration is `a = aba(q, v, tau)` with the logged `tau` (after saturation), then
-`rnea(q, v, a)`; the reaction is minus the spatial force that the arm's first joint(s) transmit
-to their child, moved to the base origin in base axes (`liMi[j].act(f[j])`). It must equal the
-logged one, and the stack's RNEA must give back `tau`.
+For each sample before contact (servicer), during the compliant grasp (servicer, with the
+logged grasp wrench `grasp_force_T_*`, `grasp_torque_T_*` reversed on the end-effector body at the
+end-effector origin, docs/capture.md#compliant-grasp) and from rigidification on (stack) the
+realised acceleration is `a = aba(q, v, tau, fext)` with the logged `tau` (after saturation), then
+`rnea(q, v, a, fext)`; the reaction is minus the spatial force that the arm's first joint(s)
+transmit to their child, moved to the base origin in base axes (`liMi[j].act(f[j])`). It must
+equal the logged one, and the RNEA must give back `tau`.
 
 The sample with the largest reaction force after the grasp is broken down body by body:
 `f_i = I_i a_i + v_i x* (I_i v_i)` of each body of the arm subtree (the target on its own),
 moved to the base origin; the reaction is minus their sum. `pytest -s` prints the table, with
 the joint torques and the base wrench against their limits; the assertion messages carry it.
-The compliant phase (grasp engaged, not yet rigid) is compared too, but not asserted: there the
-end-effector body also feels the grasp wrench (docs/capture.md#compliant-grasp).
 """
 
 import json
@@ -134,6 +134,7 @@ def check(flight):
         + [f"joint_{n}_torque_Nm" for n in joints],
     )
     logged = columns(s, [f"arm_reaction_force_B_{a}_N" for a in "xyz"] + [f"arm_reaction_torque_B_{a}_Nm" for a in "xyz"])
+    grasp = columns(s, [f"grasp_force_T_{a}_N" for a in "xyz"] + [f"grasp_torque_T_{a}_Nm" for a in "xyz"])
     r_target = columns(s, [f"target_r_T_{a}_m" for a in "xyz"])
     q_target = columns(s, [f"target_q_TL_{a}" for a in "xyzw"])
     t = s["t_s"].to_numpy(dtype=float)
@@ -177,20 +178,33 @@ def check(flight):
     stack.gravity.setZero()
     kdata = stack.createData()
 
-    def phase(model, data, rows):
+    ee_id = servicer.getFrameId(ee_name)
+
+    def grasp_fext(i):
+        """The logged grasp wrench at sample i, reversed, on the end-effector body (its joint frame)."""
+        force, torque = grasp[i, :3], grasp[i, 3:]
+        pin.framesForwardKinematics(servicer, sdata, q[i])
+        point = sdata.oMf[ee_id].translation
+        on_ee = pin.Force(-force, np.cross(point, -force) - torque)  # about the reference origin
+        fext = [pin.Force.Zero() for _ in range(servicer.njoints)]
+        fext[ee_joint] = sdata.oMi[ee_joint].actInv(on_ee)
+        return pin.StdVec_Force(fext)
+
+    def phase(model, data, rows, with_grasp=False):
         out = np.empty((len(rows), 6))
         tau_err = np.empty(len(rows))
         for k, i in enumerate(rows):
-            out[k], tau_back, _ = reaction_of(model, data, first, q[i], v[i], tau[i])
+            fext = grasp_fext(i) if with_grasp else None
+            out[k], tau_back, _ = reaction_of(model, data, first, q[i], v[i], tau[i], fext)
             tau_err[k] = np.abs(tau_back - tau[i]).max()
         return out, tau_err
 
     pin_pre, tau_err_pre = phase(servicer, sdata, pre)
     pin_rigid, tau_err_rigid = phase(stack, kdata, rigid)
-    pin_compliant, _ = phase(servicer, sdata, compliant)
-    # Which model applies at the rigid instant: the other one is far off there.
+    pin_compliant, tau_err_compliant = phase(servicer, sdata, compliant, with_grasp=True)
+    pin_compliant_plain, _ = phase(servicer, sdata, compliant)
+    # Which model applies at the rigid instant: the servicer alone is far off there.
     servicer_at_rigid = np.abs(phase(servicer, sdata, rigid[:1])[0][0] - logged[rigid[0]]).max()
-    stack_before_rigid = np.abs(phase(stack, kdata, rigid[:1] - 1)[0][0] - logged[rigid[0] - 1]).max()
 
     # The breakdown at the largest reaction force after the grasp.
     after = np.r_[compliant, rigid]
@@ -198,7 +212,8 @@ def check(flight):
     peak = after[np.argmax(force_norm[after])]
     in_stack = t[peak] >= t_rigid - eps
     model, data = (stack, kdata) if in_stack else (servicer, sdata)
-    total, _, accel = reaction_of(model, data, first, q[peak], v[peak], tau[peak])
+    fext_peak = None if in_stack else grasp_fext(peak)
+    total, _, accel = reaction_of(model, data, first, q[peak], v[peak], tau[peak], fext_peak)
     # Placements from their own forward kinematics: Pinocchio's RNEA updates liMi, not oMi.
     placements = model.createData()
     pin.forwardKinematics(model, placements, q[peak])
@@ -229,7 +244,7 @@ def check(flight):
     f_base, n_base = np.linalg.norm(tau[peak, :3]), np.linalg.norm(tau[peak, 3:6])
     lines = [
         f"free-body breakdown of the arm's reaction on the base at t = {t[peak]:.3f} s "
-        f"({'rigid stack' if in_stack else 'compliant grasp, servicer alone, grasp wrench not included'}; "
+        f"({'rigid stack' if in_stack else 'compliant grasp, servicer with the grasp wrench on the end effector'}; "
         f"contact {t_contact:.3f} s, rigid {t_rigid:.3f} s)",
         "contribution_i = -(I_i a_i + v_i x* I_i v_i) at the base origin, base axes; the reaction is their sum",
         f"{'body':<11}{'kg':>7}  {'Fx':>9}{'Fy':>9}{'Fz':>9}{'|F|':>9}   {'Mx':>9}{'My':>9}{'Mz':>9}{'|M|':>9}"
@@ -265,11 +280,6 @@ def check(flight):
         f"{np.round(accel[:6], 5)}"
     )
 
-    # The compliant phase (not asserted): cfsr's value against the servicer alone without the
-    # grasp wrench, and with the grasp wrench of the log's /arrows (the last substep of the
-    # previous step: the wrench one substep before the sample).
-    note = compliant_note(flight["mcap"], servicer, sdata, first, ee_joint, t, q, v, tau, logged, compliant, pin_compliant)
-    lines.append(note)
     return {
         "t": t,
         "pre": pre,
@@ -285,69 +295,16 @@ def check(flight):
         "drift": drift,
         "drift_before": drift_before,
         "servicer_at_rigid": servicer_at_rigid,
-        "stack_before_rigid": stack_before_rigid,
+        "pin_compliant": pin_compliant,
+        "pin_compliant_plain": pin_compliant_plain,
+        "tau_err_compliant": tau_err_compliant,
+        "grasp": grasp,
         "x_ee_target": x_ee_target,
         "parts_sum": parts_sum,
         "total": total,
         "peak": peak,
         "breakdown": "\n".join(lines),
     }
-
-
-def compliant_note(mcap_path, model, data, first, ee_joint, t, q, v, tau, logged, rows, pin_plain):
-    """One line on the compliant phase: cfsr against Pinocchio without and with the grasp wrench."""
-    plain = np.abs(pin_plain - logged[rows]).max() if len(rows) else 0.0
-    try:
-        from mcap.reader import make_reader
-    except ImportError:
-        return f"compliant phase: |cfsr - Pinocchio without grasp wrench| <= {plain:.2e} (mcap not installed)"
-    arrows = {}
-    with open(mcap_path, "rb") as f:
-        reader = make_reader(f)
-        t0 = None
-        for _, channel, message in reader.iter_messages(topics=["/arrows", "/state"]):
-            msg = json.loads(message.data)
-            if channel.topic == "/state":
-                if t0 is None:
-                    t0 = message.log_time - round(msg["t"] * 1e9)
-                continue
-            for e in msg["entities"]:
-                if e["id"] != "grasp_wrench" or not e["arrows"]:
-                    continue
-                meta = {m["key"]: float(m["value"]) for m in e["metadata"]}
-                vec = []
-                for arrow, size in zip(e["arrows"], (meta["force_n"], meta["torque_nm"])):
-                    o = arrow["pose"]["orientation"]
-                    vec.append(size * quat_xyzw([o["x"], o["y"], o["z"], o["w"]])[:, 0])
-                p = arrow["pose"]["position"]
-                arrows[round(message.log_time / 1e5)] = (vec[0], vec[1], np.array([p["x"], p["y"], p["z"]]))
-    worst_f, worst_m, at = 0.0, 0.0, None
-    for i in rows:
-        key = None if t0 is None else round((t0 + t[i] * 1e9) / 1e5)  # 0.1 ms bins; samples are dt apart
-        if key not in arrows:
-            continue
-        force, torque, point = arrows[key]  # on the target, at the end-effector origin (reference axes)
-        pin.forwardKinematics(model, data, q[i])
-        on_ee = pin.Force(-force, np.cross(point, -force) - torque)  # about the reference origin
-        fext = [pin.Force.Zero() for _ in range(model.njoints)]
-        fext[ee_joint] = data.oMi[ee_joint].actInv(on_ee)
-        with_grasp, _, _ = reaction_of(model, data, first, q[i], v[i], tau[i], pin.StdVec_Force(fext))
-        d_f, d_m = np.linalg.norm(with_grasp[:3] - logged[i, :3]), np.linalg.norm(with_grasp[3:] - logged[i, 3:])
-        worst_m = max(worst_m, d_m)
-        if d_f > worst_f:
-            worst_f, at = d_f, (t[i], np.linalg.norm(force), np.linalg.norm(logged[i, :3]))
-    text = (
-        f"compliant phase ({len(rows)} samples, not asserted): |cfsr - Pinocchio of the servicer without the grasp "
-        f"wrench| <= {plain:.2e}"
-    )
-    if at is not None:
-        text += (
-            f"; with the grasp wrench of /arrows (one substep, capture.compliant_dt, old) on the end effector "
-            f"the reaction differs by up to "
-            f"{worst_f:.3f} N (t = {at[0]:.3f} s: grasp force {at[1]:.3f} N, cfsr |F| {at[2]:.3f} N) and "
-            f"{worst_m:.3f} N m"
-        )
-    return text
 
 
 def tolerance(values):
@@ -363,11 +320,9 @@ def test_the_rigid_instant_is_in_the_log(check):
     assert drift < RIGID_POSE_TOL, f"the target moves relative to the end effector once rigid: {drift:.3e}"
     assert c["drift_before"] > 1e3 * RIGID_POSE_TOL, "the last compliant sample is already rigid"
     assert len(c["pre"]) > 1000 and len(c["rigid"]) > 100
-    first_rigid, last_compliant = c["servicer_at_rigid"], c["stack_before_rigid"]
-    print(f"\nat t = {c['t_rigid']:.3f} s the servicer model is off by {first_rigid:.3f}; "
-          f"at the sample before, the stack model by {last_compliant:.3f}")
+    first_rigid = c["servicer_at_rigid"]
+    print(f"\nat t = {c['t_rigid']:.3f} s the servicer model is off by {first_rigid:.3f}")
     assert first_rigid > 1e3 * tolerance(c["pin_rigid"]), "the rigid sample does not tell servicer and stack apart"
-    assert last_compliant > 1e3 * tolerance(c["pin_rigid"]), "the last compliant sample looks rigid"
 
 
 def test_servicer_reaction_before_contact_matches_pinocchio(check):
@@ -405,3 +360,22 @@ def test_free_body_breakdown_at_the_peak(check):
     assert np.abs(c["parts_sum"] - c["total"]).max() <= 1e-9 * scale, f"bodies do not add up to the reaction{context}"
     at_peak = np.abs(c["total"] - c["logged"][c["peak"]]).max()
     assert at_peak <= tolerance(c["total"]), f"cfsr differs at the peak{context}"
+
+
+def test_compliant_reaction_with_the_grasp_wrench_matches_pinocchio(check):
+    """During the compliant grasp the arm also carries the grasp wrench: with it on the end effector
+    Pinocchio gives cfsr's reaction, at every sample up to the last one before rigidification."""
+    c = check
+    rows = c["compliant"]
+    assert len(rows) > 100 and rows[-1] == c["rigid"][0] - 1
+    grasp_force = np.linalg.norm(c["grasp"][rows, :3], axis=1)
+    assert grasp_force.min() > 0.0 and np.abs(c["grasp"][c["pre"]]).max() == 0.0
+    ref, got = c["pin_compliant"], c["logged"][rows]
+    err = np.abs(ref - got)
+    without = np.abs(c["pin_compliant_plain"] - got).max()
+    k = err.argmax() // 6
+    print(f"\ncompliant grasp, {len(rows)} samples (grasp force up to {grasp_force.max():.3f} N): max |cfsr - Pinocchio| "
+          f"= {err.max():.3e} (peak {np.abs(ref).max():.3f}); without the grasp wrench {without:.3e}")
+    assert err.max() <= tolerance(ref), f"at t = {c['t'][rows[k]]:.3f}: cfsr {got[k]} vs Pinocchio {ref[k]}"
+    assert without > 1e3 * tolerance(ref), "the grasp wrench does not show in the reaction"
+    assert c["tau_err_compliant"].max() <= 1e-9 * max(1.0, np.abs(c["tau"][rows]).max())

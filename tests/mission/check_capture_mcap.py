@@ -158,18 +158,19 @@ def test_grasp_wrench_arrow_during_the_compliant_phase(run):
     engaged = {ns: e for ns, e in run["arrows"].items() if e["arrows"]}
     assert engaged, "no grasp arrow"
     steps = [times.index(ns) for ns in engaged]
-    # Only while the compliant grasp holds: from the contact to the rigidification.
+    # Only while the compliant grasp holds: from the contact (its sample included) to the
+    # rigidification (excluded).
     rigid_s = s["capture_time_s"] + run["scenario"]["capture"]["rigid_after"]
-    assert s["capture_time_s"] < min(t[k] for k in steps) and max(t[k] for k in steps) < rigid_s - 1e-9
+    assert s["capture_time_s"] == min(t[k] for k in steps) and max(t[k] for k in steps) < rigid_s - 1e-9
     dt = t[1] - t[0]
-    assert len(steps) == round(run["scenario"]["capture"]["rigid_after"] / dt) - 1
+    assert len(steps) == round(run["scenario"]["capture"]["rigid_after"] / dt)
     peak = 0.0
     for e in engaged.values():
         f = float(next(kv["value"] for kv in e["metadata"] if kv["key"] == "force_n"))
         a = e["arrows"][0]
         assert a["shaft_length"] + a["head_length"] == pytest.approx(f / scale, abs=3e-6)
         peak = max(peak, f)
-    # The summary's peak is over every substep of the compliant grasp, the arrows are the last
-    # substep's wrench of each logged step: equal within what the substeps add (about 1 % here).
+    # The summary's peak is over every substep of the compliant grasp, the arrows are the wrench
+    # at each logged step's state: equal within what the substeps add (about 1 % here).
     assert peak <= s["peak_grasp_force_n"] * (1 + 1e-12)
     assert peak == pytest.approx(s["peak_grasp_force_n"], rel=0.02)
