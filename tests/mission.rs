@@ -1,9 +1,10 @@
 //! Missions (issue 5): the default controlled-floating approach and capture, the three-mode
 //! comparison, mode switches, scenario error paths and the MCAP log of a failing run.
 
+use cfsr::core::control::OperationMode;
 use cfsr::mission::{Mission, MissionError, Scenario};
 
-fn fly(scenario: &Scenario, mode: Option<&str>) -> cfsr::mission::Summary {
+fn fly(scenario: &Scenario, mode: Option<OperationMode>) -> cfsr::mission::Summary {
     Mission::new(scenario).unwrap().run(mode, &mut |_| Ok(())).unwrap().0
 }
 
@@ -31,9 +32,9 @@ fn default_scenario_captures_the_grasp_point_within_one_centimetre() {
 #[test]
 fn mode_comparison_free_floating_uses_no_thrust_and_drifts_free_flying_holds() {
     let capture = Scenario::default_capture();
-    let floating = fly(&capture, Some("free_floating"));
-    let flying = fly(&capture, Some("free_flying"));
-    let controlled = fly(&capture, Some("controlled_floating"));
+    let floating = fly(&capture, Some(OperationMode::FreeFloating));
+    let flying = fly(&capture, Some(OperationMode::FreeFlying));
+    let controlled = fly(&capture, Some(OperationMode::ControlledFloating));
     assert_eq!(floating.base_delta_v_mps, 0.0);
     assert_eq!(floating.max_base_force_n, 0.0);
     assert!(floating.base_attitude_change_rad.to_degrees() > 1.0, "the base reacts to the arm");
@@ -49,7 +50,7 @@ fn mode_comparison_free_floating_uses_no_thrust_and_drifts_free_flying_holds() {
 fn mode_switch_to_free_floating_stops_the_thrusters() {
     let mut s = Scenario::default_capture();
     s.simulation.duration = 20.0;
-    s.mode.switches.push(cfsr::mission::ModeSwitch { t: 10.0, mode: "free_floating".into() });
+    s.mode.switches.push(cfsr::mission::ModeSwitch { t: 10.0, mode: OperationMode::FreeFloating });
     let mission = Mission::new(&s).unwrap();
     let mut forces = Vec::new();
     mission
@@ -192,7 +193,7 @@ fn a_live_run_steps_switches_mode_and_ends_like_the_batch_run() {
     let mission = Mission::new(&s).unwrap();
     // Set before the first step, a mode is that of the whole run (and of its summary).
     let mut run = MissionRun::new(mission.clone(), None).unwrap();
-    run.set_mode(Some("free_floating")).unwrap();
+    run.set_mode(Some(OperationMode::FreeFloating));
     while !run.is_finished() {
         run.evaluate(None).unwrap();
         if !run.is_finished() {
@@ -200,7 +201,7 @@ fn a_live_run_steps_switches_mode_and_ends_like_the_batch_run() {
         }
     }
     assert_eq!(run.step_index(), run.steps());
-    assert_eq!(run.finish().0, fly(&s, Some("free_floating")));
+    assert_eq!(run.finish().0, fly(&s, Some(OperationMode::FreeFloating)));
     // Switched live at step 500 (t = 10 s): from then on the base wrench is zero.
     let mut run = MissionRun::new(mission, None).unwrap();
     for _ in 0..500 {
@@ -209,10 +210,14 @@ fn a_live_run_steps_switches_mode_and_ends_like_the_batch_run() {
     }
     assert!(run.evaluate(None).unwrap().control.tau[..6].iter().any(|f| f.abs() > 1e-6));
     run.advance(None).unwrap();
-    run.set_mode(Some("free_floating")).unwrap();
+    run.set_mode(Some(OperationMode::FreeFloating));
     let sample = run.evaluate(None).unwrap();
     assert_eq!((sample.mode, sample.control.tau[..6].iter().all(|f| *f == 0.0)), ("free_floating", true));
-    assert!(run.set_mode(Some("drifting")).unwrap_err().to_string().contains("unknown mode \"drifting\""));
+    let unknown = "drifting".parse::<OperationMode>().unwrap_err().to_string();
+    assert_eq!(
+        unknown,
+        "unknown operation mode: expected one of \"controlled_floating\", \"free_flying\", \"free_floating\""
+    );
     run.advance(None).unwrap();
     assert!(run.advance(None).unwrap_err().to_string().contains("evaluated step"), "advance needs an evaluation first");
 }
@@ -238,7 +243,7 @@ fn a_step_past_a_physical_bound_stops_the_run_naming_the_time_and_the_cause() {
     // The default scenario stays inside every bound.
     fly_live(&mut MissionRun::new(mission.clone(), None).unwrap()).unwrap();
     // A base thrown at twice the speed bound along x: the first step leaves the envelope.
-    let mut run = MissionRun::new(mission.clone(), Some("free_floating")).unwrap();
+    let mut run = MissionRun::new(mission.clone(), Some(OperationMode::FreeFloating)).unwrap();
     let (q0, mut v) = (run.q().to_vec(), run.v().to_vec());
     v[0] = 2.0 * MAX_BASE_SPEED_MPS;
     run.set_state(&q0, &v).unwrap();
@@ -259,7 +264,7 @@ fn a_step_past_a_physical_bound_stops_the_run_naming_the_time_and_the_cause() {
     // A base beyond the distance bound (at rest) and a joint beyond the rate bound.
     let mut far = q0.clone();
     far[0] = 1.5 * MAX_BASE_DISTANCE_M;
-    let mut run = MissionRun::new(mission.clone(), Some("free_floating")).unwrap();
+    let mut run = MissionRun::new(mission.clone(), Some(OperationMode::FreeFloating)).unwrap();
     run.set_state(&far, &vec![0.0; v.len()]).unwrap();
     let err = fly_live(&mut run).unwrap_err();
     assert!(matches!(err, MissionError::Diverged { cause: Divergence::BaseDistance { .. }, .. }), "{err:?}");
@@ -268,7 +273,7 @@ fn a_step_past_a_physical_bound_stops_the_run_naming_the_time_and_the_cause() {
     s.simulation.duration = 1e-3;
     let mut spin = vec![0.0; v.len()];
     spin[6 + 2] = 2.0 * MAX_JOINT_RATE;
-    let mut run = MissionRun::new(Mission::new(&s).unwrap(), Some("free_floating")).unwrap();
+    let mut run = MissionRun::new(Mission::new(&s).unwrap(), Some(OperationMode::FreeFloating)).unwrap();
     run.set_state(&q0, &spin).unwrap();
     let err = fly_live(&mut run).unwrap_err();
     assert!(matches!(err, MissionError::Diverged { cause: Divergence::JointRate { joint: 2, .. }, .. }), "{err:?}");

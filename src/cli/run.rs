@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use super::{emit, paths, signals, CliError};
+use crate::core::control::OperationMode;
 use crate::mission::{Mission, MissionError, RunObserver, Scenario, StepSample, Summary};
 
 /// Arguments of `cfsr run`.
@@ -24,7 +25,7 @@ pub struct RunArgs {
     summary: Option<PathBuf>,
     /// Force one mode for the whole run: controlled_floating, free_flying, free_floating.
     #[arg(long)]
-    mode: Option<String>,
+    mode: Option<OperationMode>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -252,11 +253,6 @@ fn check_finite_run(summary: &Summary, log: &str) -> Result<(), CliError> {
 pub fn run(mut args: RunArgs) -> Result<(), CliError> {
     args.scenario = args.scenario.take().or(args.scenario_option.take());
     let scenario = scenario_or(&args.scenario, Scenario::default, args.allow_outside_paths)?;
-    if let Some(m) = &args.mode {
-        if !crate::mission::MODE_NAMES.contains(&m.as_str()) {
-            return Err(format!("unknown --mode {m:?}: expected one of {:?}", crate::mission::MODE_NAMES).into());
-        }
-    }
     let (mcap_role, mcap) = match (&args.mcap, &scenario.output.mcap) {
         (Some(p), _) => ("--mcap", p.clone()),
         (None, Some(p)) => ("the scenario's output.mcap", p.clone()),
@@ -290,8 +286,8 @@ pub fn run(mut args: RunArgs) -> Result<(), CliError> {
     }
     signals::install()?;
     let log = format!("MCAP log finished: {}", mcap.display());
-    let (summary, _) = crate::mission::run_logged(&scenario, &mcap, args.mode.as_deref(), &mut watch)
-        .map_err(|e| run_error(e, &watch, &log))?;
+    let (summary, _) =
+        crate::mission::run_logged(&scenario, &mcap, args.mode, &mut watch).map_err(|e| run_error(e, &watch, &log))?;
     check_finite_run(&summary, &log)?;
     if let Some(path) = &args.summary {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
-use super::{Divergence, GraspFailure, Mission, MissionError};
+use super::{Divergence, GraspFailure, Mission, MissionError, TargetDynamics};
 use crate::core::{
     control::{Detumble, Limits, LoadLimit, Pd, TumblingTarget},
     integrate::ForceProvider,
@@ -179,7 +179,7 @@ impl Capture {
     /// origin with the scenario's attitude and angular velocity.
     pub(super) fn new(mission: &Mission) -> Result<Option<Self>, MissionError> {
         let s = &mission.scenario;
-        if s.target.dynamics != "free" {
+        if s.target.dynamics != TargetDynamics::Free {
             return Ok(None);
         }
         let (m, [ixx, iyy, izz], [ixy, ixz, iyz]) = (s.target.mass, s.target.inertia, s.target.inertia_products);

@@ -3,8 +3,7 @@
 
 use std::fmt;
 
-use super::{ScenarioError, MODE_NAMES};
-use crate::core::parse::UnknownVariant;
+use super::ScenarioError;
 use crate::input::quote_number;
 use crate::mcap_log::McapLogError;
 use crate::output_file::OutputError;
@@ -125,8 +124,6 @@ pub enum MissionError {
     },
     /// An attitude quaternion of the scenario is not a rotation (the core's message names the key).
     Attitude(crate::core::Error),
-    /// `environment.relative_gravity` is not a model name.
-    Gravity(UnknownVariant),
     /// The robot has no frame to act as end effector.
     NoFrames,
     /// A per-joint array of the wrong length.
@@ -212,11 +209,6 @@ pub enum MissionError {
         /// The limit (bytes).
         max_log_bytes: f64,
     },
-    /// A mode name that is not one of [`MODE_NAMES`].
-    UnknownMode {
-        /// The name given.
-        name: String,
-    },
     /// An RK4 step failed (the state is that before the step).
     Step {
         /// Start time of the step (s).
@@ -263,7 +255,6 @@ impl fmt::Display for MissionError {
             Self::Core(e) => write!(f, "{e}"),
             Self::Refused { key, source } => write!(f, "scenario: {key}: {source}"),
             Self::Attitude(e) => write!(f, "scenario: {e}"),
-            Self::Gravity(e) => write!(f, "scenario: {e}"),
             Self::NoFrames => f.write_str("scenario: the robot has no frames"),
             Self::JointCount { key, expected, got } => {
                 write!(f, "scenario: `{key}` needs {expected} values, got {got}")
@@ -323,7 +314,6 @@ impl fmt::Display for MissionError {
                     max_compliant_dt_s
                 )
             }
-            Self::UnknownMode { name } => write!(f, "unknown mode {name:?}: expected one of {MODE_NAMES:?}"),
             Self::Step { t_s, source } => write!(f, "step at t = {} s failed: {source}", quote_number(*t_s)),
             Self::Hook { t_s, source } => write!(f, "control hook at t = {} s: {source}", quote_number(*t_s)),
             Self::Diverged { t_s, cause: cause @ Divergence::Grasp { .. } } => {
@@ -353,7 +343,6 @@ impl std::error::Error for MissionError {
             | Self::Refused { source: e, .. }
             | Self::Step { source: e, .. }
             | Self::Hook { source: e, .. } => Some(e),
-            Self::Gravity(e) => Some(e),
             Self::Log(e) => Some(e),
             Self::Output(e) => Some(e),
             _ => None,

@@ -2,6 +2,7 @@
 //! its observer (every step for progress and cancellation, the logged samples).
 
 use super::{ControlHook, Mission, MissionError, MissionRun, Series, StepSample, Summary};
+use crate::core::control::OperationMode;
 
 impl Mission {
     /// Runs the scenario (in `mode_override` for the whole run if given), calling `observer`
@@ -9,7 +10,7 @@ impl Mission {
     /// no per-step series is kept (`None`: memory does not grow with the steps).
     pub fn run(
         &self,
-        mode_override: Option<&str>,
+        mode_override: Option<OperationMode>,
         observer: &mut dyn FnMut(&StepSample) -> Result<(), MissionError>,
     ) -> Result<(Summary, Option<Series>), MissionError> {
         self.run_with_hook(mode_override, None, observer)
@@ -20,7 +21,7 @@ impl Mission {
     /// stage times, and at each step start for the metrics).
     pub fn run_with_hook(
         &self,
-        mode_override: Option<&str>,
+        mode_override: Option<OperationMode>,
         hook: Option<&mut ControlHook<'_>>,
         observer: &mut dyn FnMut(&StepSample) -> Result<(), MissionError>,
     ) -> Result<(Summary, Option<Series>), MissionError> {
@@ -33,7 +34,7 @@ impl Mission {
     /// [wants it](RunObserver::wants_series).
     pub fn run_observed(
         &self,
-        mode_override: Option<&str>,
+        mode_override: Option<OperationMode>,
         mut hook: Option<&mut ControlHook<'_>>,
         observer: &mut dyn RunObserver,
     ) -> Result<(Summary, Option<Series>), MissionError> {

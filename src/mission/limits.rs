@@ -1,7 +1,7 @@
 //! Size of a run before it starts: step count and an upper estimate of its MCAP log, checked
 //! against documented limits (`docs/reliability.md#limits`).
 
-use super::{Divergence, MissionError, Scenario};
+use super::{Divergence, MissionError, Scenario, TargetDynamics};
 use crate::core::Model;
 
 /// Most RK4 steps a run may take without an explicit allowance (the compliant grasp's substeps
@@ -78,7 +78,7 @@ pub fn compliant_substeps(dt: f64, compliant_dt: f64) -> Option<u64> {
 /// gripper never closes on a free target.
 pub fn compliant_steps(scenario: &Scenario) -> f64 {
     let (s, c) = (&scenario.simulation, &scenario.capture);
-    let Some(close) = c.close_time.filter(|_| scenario.target.dynamics == "free") else {
+    let Some(close) = c.close_time.filter(|_| scenario.target.dynamics == TargetDynamics::Free) else {
         return 0.0;
     };
     let steps = (s.duration / s.dt).round();

@@ -6,7 +6,8 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use super::{Mission, MissionError, RunObserver, Scenario, Series, StepSample, Summary, MODE_NAMES};
+use super::{Mission, MissionError, RunObserver, Scenario, Series, StepSample, Summary, TargetDynamics};
+use crate::core::control::OperationMode;
 use crate::mcap_log::{
     target::target_box_m, ArrowScale, BaseWrench, GraspArrows, LogSetup, Markers, McapLog, McapLogError, TargetPose,
 };
@@ -145,7 +146,7 @@ fn arrow_scale(limits: &super::LimitsSpec) -> ArrowScale {
 pub fn target_size_m(target: &super::TargetSpec) -> [f64; 3] {
     let ([ixx, iyy, izz], [ixy, ixz, iyz]) = (target.inertia, target.inertia_products);
     let inertia = nalgebra::Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
-    let free = target.dynamics == "free";
+    let free = target.dynamics == TargetDynamics::Free;
     free.then(|| target_box_m(target.mass, &inertia)).flatten().unwrap_or(target.size)
 }
 
@@ -157,7 +158,7 @@ pub fn target_size_m(target: &super::TargetSpec) -> [f64; 3] {
 pub fn run_logged(
     scenario: &Scenario,
     mcap: &Path,
-    mode: Option<&str>,
+    mode: Option<OperationMode>,
     observer: &mut dyn RunObserver,
 ) -> Result<(Summary, Option<Series>), MissionError> {
     let mission = Mission::new(scenario)?;
@@ -227,7 +228,7 @@ pub fn compare_modes(
     let mission = Mission::new(scenario)?;
     let mut runs = Vec::new();
     let mut records = Vec::new();
-    for mode in MODE_NAMES {
+    for mode in OperationMode::ALL {
         let mut recorder = super::Recorder { record: super::RunRecord::new(mission.model()), inner: &mut *observer };
         runs.push((mode, mission.run_observed(Some(mode), None, &mut recorder)?));
         records.push((mode, recorder.record));
@@ -239,7 +240,7 @@ pub fn compare_modes(
     for (mode, (s, _)) in &runs {
         table += &format!(
             "{:<20} {:>14.4} {:>14.4} {:>14.3} {:>12.5} {:>12.3} {:>12.3}\n",
-            mode,
+            mode.name(),
             s.final_ee_error_m,
             s.base_displacement_m,
             s.base_attitude_change_rad.to_degrees(),
@@ -248,7 +249,7 @@ pub fn compare_modes(
             s.max_base_torque_nm
         );
     }
-    let records: Vec<(&str, &super::RunRecord)> = records.iter().map(|(m, r)| (*m, r)).collect();
+    let records: Vec<(&str, &super::RunRecord)> = records.iter().map(|(m, r)| (m.name(), r)).collect();
     let figure = super::compare_figure(&format!("{}: the three operation modes", scenario.name), &records);
     crate::output_file::write_file(plot, figure.to_svg().as_bytes())?;
     Ok((table, runs.into_iter().map(|(_, (s, _))| s).collect()))

@@ -3,14 +3,14 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::{MissionError, Scenario};
+use super::{ArmTaskKind, MissionError, Scenario};
 use crate::core::{
     control::{
-        ArmTask, BaseTrajectory, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits, Mode, Pd, Pose,
-        TumblingTarget,
+        ArmTask, BaseTrajectory, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits, OperationMode, Pd,
+        Pose, TumblingTarget,
     },
     kinematics::forward_kinematics,
-    orbit::{Environment, KeplerianElements, RelativeGravity, TargetOrbit, EARTH_MU, EARTH_RADIUS},
+    orbit::{Environment, KeplerianElements, TargetOrbit, EARTH_MU, EARTH_RADIUS},
     robots::default_servicer,
     Data, Model,
 };
@@ -34,14 +34,6 @@ pub struct Mission {
 /// The unit quaternion of a scenario's `[x, y, z, w]` attitude `key`.
 fn quat(key: &'static str, q: [f64; 4]) -> Result<UnitQuaternion<f64>, MissionError> {
     crate::core::spatial::unit_quaternion_xyzw(key, q).map_err(MissionError::Attitude)
-}
-
-fn mode_of(name: &str, hold: Pose) -> Mode {
-    match name {
-        "free_floating" => Mode::FreeFloating,
-        "free_flying" => Mode::FreeFlying(hold),
-        _ => Mode::ControlledFloating,
-    }
 }
 
 impl Mission {
@@ -81,11 +73,8 @@ impl Mission {
                 Some(a) => TargetOrbit::keplerian(KeplerianElements::new(a, o.e, o.i, o.raan, o.argp, o.nu), EARTH_MU),
             }
             .map_err(|source| MissionError::Refused { key: "`orbit`", source })?;
-            // Validated against `RelativeGravity::NAMES` by `Scenario::validate`.
-            let gravity: RelativeGravity =
-                scenario.environment.relative_gravity.parse().map_err(MissionError::Gravity)?;
             Some(
-                Environment::new(orbit, gravity, scenario.environment.gravity_gradient)
+                Environment::new(orbit, scenario.environment.relative_gravity, scenario.environment.gravity_gradient)
                     .with_j2(scenario.environment.j2),
             )
         } else {
@@ -155,16 +144,11 @@ impl Mission {
         data.frame_placements[self.end_effector].translation
     }
 
-    /// The mode named by the schedule at time `t` (`mode_override` replaces the schedule).
-    pub(super) fn mode_name<'a>(&'a self, t: f64, mode_override: Option<&'a str>) -> &'a str {
-        if let Some(m) = mode_override {
-            return m;
-        }
-        let mut name = self.scenario.mode.initial.as_str();
-        for s in self.scenario.mode.switches.iter().filter(|s| s.t <= t) {
-            name = &s.mode;
-        }
-        name
+    /// The mode of the schedule at time `t` (`mode_override` replaces the schedule).
+    pub(super) fn mode_at(&self, t: f64, mode_override: Option<OperationMode>) -> OperationMode {
+        let schedule = &self.scenario.mode;
+        let scheduled = schedule.switches.iter().rfind(|s| s.t <= t).map_or(schedule.initial, |s| s.mode);
+        mode_override.unwrap_or(scheduled)
     }
 
     /// The controller in force from time `t` on (modes and arm phases switch only at step
@@ -173,7 +157,7 @@ impl Mission {
     pub(super) fn controller(
         &self,
         t: f64,
-        mode: &str,
+        mode: OperationMode,
         hold: Pose,
         reach_from: Vector3<f64>,
         joints0: &[f64],
@@ -181,15 +165,15 @@ impl Mission {
     ) -> Result<Controller, crate::core::Error> {
         let s = &self.scenario;
         let arm_start = s.arm.reach_start;
-        let arm = match s.arm.task.as_str() {
-            "grasp" if t >= arm_start => ArmTask::Grasp(GraspTask {
+        let arm = match s.arm.task {
+            ArmTaskKind::Grasp if t >= arm_start => ArmTask::Grasp(GraspTask {
                 target: *target,
                 frame: self.end_effector,
                 approach_from_t: reach_from,
                 approach_start: arm_start,
                 approach_end: s.arm.reach_end,
             }),
-            "joints" => ArmTask::Joints(JointTrajectory::new(
+            ArmTaskKind::Joints => ArmTask::Joints(JointTrajectory::new(
                 joints0,
                 s.arm.joint_targets.as_deref().unwrap_or(joints0),
                 arm_start,
@@ -198,7 +182,7 @@ impl Mission {
             _ => ArmTask::Joints(JointTrajectory::new(joints0, joints0, 0.0, 0.0)?),
         };
         Ok(Controller {
-            mode: mode_of(mode, hold),
+            mode: mode.with_hold(hold),
             base: self.base,
             arm,
             gains: self.gains(),

@@ -6,9 +6,12 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use super::capture::Capture;
 use super::limits::divergence;
-use super::{Metrics, Mission, MissionError, Series, Summary, MODE_NAMES};
+use super::{ArmTaskKind, Metrics, Mission, MissionError, Series, Summary};
 use crate::core::{
-    control::{joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, Pd, Pose},
+    control::{
+        joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, OperationMode, Pd,
+        Pose,
+    },
     dynamics::{aba, arm_reaction_on_base, ExternalForces, RootMotion},
     integrate::{ForceProvider, StageForces},
     kinematics::forward_kinematics,
@@ -117,13 +120,13 @@ struct Evaluation {
 /// at the stage times) until [`is_finished`](Self::is_finished).
 pub struct MissionRun {
     mission: Mission,
-    mode_override: Option<String>,
+    mode_override: Option<OperationMode>,
     sim: Simulator,
     environment: Option<Environment>,
     data: Box<Data>,
     control_data: Box<Data>,
     joints0: Vec<f64>,
-    mode: String,
+    mode: OperationMode,
     hold: Pose,
     reach_from: Vector3<f64>,
     reaching: bool,
@@ -149,42 +152,30 @@ fn base_pose(q: &[f64]) -> Result<Pose, crate::core::Error> {
 
 /// The metrics of a run of `steps` steps starting in `mode`; with `series` the per-step
 /// series, reserved in full so that no step allocates (docs/performance.md#allocations).
-fn new_metrics(mission: &Mission, mode: &str, steps: usize, series: bool) -> Metrics {
-    let mut metrics = Metrics::new(mission.model(), mode, mission.scenario.propulsion.isp);
+fn new_metrics(mission: &Mission, mode: OperationMode, steps: usize, series: bool) -> Metrics {
+    let mut metrics = Metrics::new(mission.model(), mode.name(), mission.scenario.propulsion.isp);
     if series {
         metrics.keep_series(steps);
     }
     metrics
 }
 
-/// Checks a mode name against [`MODE_NAMES`].
-fn check_mode(name: &str) -> Result<(), MissionError> {
-    if MODE_NAMES.contains(&name) {
-        Ok(())
-    } else {
-        Err(MissionError::UnknownMode { name: name.to_owned() })
-    }
-}
-
 impl MissionRun {
     /// Starts `mission` at t = 0 (in `mode_override` throughout if given, else on the
     /// scenario's schedule). It keeps no per-step [`Series`]: its memory does not grow with the
     /// steps.
-    pub fn new(mission: Mission, mode_override: Option<&str>) -> Result<Self, MissionError> {
+    pub fn new(mission: Mission, mode_override: Option<OperationMode>) -> Result<Self, MissionError> {
         Self::start(mission, mode_override, false)
     }
 
     /// [`MissionRun::new`] keeping the per-step [`Series`] ([`MissionRun::finish`] returns it),
     /// about 32 bytes a step (more with a free target).
-    pub fn with_series(mission: Mission, mode_override: Option<&str>) -> Result<Self, MissionError> {
+    pub fn with_series(mission: Mission, mode_override: Option<OperationMode>) -> Result<Self, MissionError> {
         Self::start(mission, mode_override, true)
     }
 
     /// [`MissionRun::new`], keeping the per-step series if `series`.
-    fn start(mission: Mission, mode_override: Option<&str>, series: bool) -> Result<Self, MissionError> {
-        if let Some(m) = mode_override {
-            check_mode(m)?;
-        }
+    fn start(mission: Mission, mode_override: Option<OperationMode>, series: bool) -> Result<Self, MissionError> {
         let model = mission.model();
         let dt = mission.scenario.simulation.dt;
         let steps = super::limits::step_count(&mission.scenario)?;
@@ -195,15 +186,15 @@ impl MissionRun {
         let joints0 = (0..model.n_joints()).map(|k| joint_angle(model, q0, k)).collect();
         let mut data = Box::new(Data::new());
         let reach_from = mission.end_effector_position(&mut data, q0)?;
-        let mode = mission.mode_name(0.0, mode_override).to_owned();
+        let mode = mission.mode_at(0.0, mode_override);
         let hold = base_pose(q0)?;
-        let metrics = new_metrics(&mission, &mode, steps, series);
+        let metrics = new_metrics(&mission, mode, steps, series);
         let capture = Capture::new(&mission)?;
         Ok(Self {
             capture,
             q_hold: None,
             stack: None,
-            mode_override: mode_override.map(str::to_owned),
+            mode_override,
             sim,
             environment,
             data,
@@ -262,25 +253,21 @@ impl MissionRun {
         self.stop
     }
 
-    /// The mode in force (one of [`MODE_NAMES`]).
-    pub fn mode(&self) -> &str {
-        &self.mode
+    /// The mode in force.
+    pub fn mode(&self) -> OperationMode {
+        self.mode
     }
 
     /// Forces `mode` from the next evaluated step on (`None` returns to the scenario's
     /// schedule). A free-flying phase holds the base pose it starts from.
-    pub fn set_mode(&mut self, mode: Option<&str>) -> Result<(), MissionError> {
-        if let Some(m) = mode {
-            check_mode(m)?;
-        }
-        self.mode_override = mode.map(str::to_owned);
+    pub fn set_mode(&mut self, mode: Option<OperationMode>) {
+        self.mode_override = mode;
         if self.step == 0 && self.evaluation.is_none() {
             // Nothing recorded yet: the run starts in the new mode.
             let mission = &self.mission;
-            let start = mission.mode_name(0.0, mode);
+            let start = mission.mode_at(0.0, mode);
             self.metrics = new_metrics(mission, start, self.steps, self.metrics.series.is_some());
         }
-        Ok(())
     }
 
     /// Replaces the state (`q`, `v`) at the current time between two steps (e.g. a joint posed
@@ -304,13 +291,13 @@ impl MissionRun {
         let dt = mission.scenario.simulation.dt;
         let t = self.step as f64 * dt;
         let (q, v) = (self.sim.q(), self.sim.v());
-        let now = mission.mode_name(t, self.mode_override.as_deref());
+        let now = mission.mode_at(t, self.mode_override);
         if now != self.mode {
-            self.mode = now.to_owned();
+            self.mode = now;
             self.hold = base_pose(q)?;
         }
         let arm = &mission.scenario.arm;
-        if !self.reaching && arm.task == "grasp" && t >= arm.reach_start {
+        if !self.reaching && arm.task == ArmTaskKind::Grasp && t >= arm.reach_start {
             self.reaching = true;
             self.reach_from = mission.end_effector_position(&mut self.data, q)?;
         }
@@ -325,14 +312,14 @@ impl MissionRun {
             Some(c) => c.tumbling(t),
             None => *mission.target(),
         };
-        let mut controller = mission.controller(t, &self.mode, self.hold, self.reach_from, &self.joints0, &target)?;
+        let mut controller = mission.controller(t, self.mode, self.hold, self.reach_from, &self.joints0, &target)?;
         let joints = Pd::critical(mission.scenario.gains.joints_wn);
         let detumble = match (&self.capture, &self.q_hold) {
             (Some(c), Some(q_c)) => c.detumble(model, q_c, joints, mission.limits())?,
             _ => None,
         };
         let law = match (detumble, &self.q_hold) {
-            (Some(d), _) if self.mode == "controlled_floating" => Law::Detumble(d),
+            (Some(d), _) if self.mode == OperationMode::ControlledFloating => Law::Detumble(d),
             (Some(_), Some(q_c)) => {
                 let held: Vec<f64> = (0..model.n_joints()).map(|k| joint_angle(model, q_c, k)).collect();
                 controller.arm = ArmTask::Joints(JointTrajectory::new(&held, &held, 0.0, 0.0)?);

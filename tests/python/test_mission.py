@@ -41,7 +41,7 @@ def test_scenario_errors():
         cfsr.run_scenario("[simulation]\ndt = -1.0\n")
     with pytest.raises(ValueError, match="unknown key `colour`"):
         cfsr.run_scenario("colour = 3\n")
-    with pytest.raises(ValueError, match="unknown mode"):
+    with pytest.raises(ValueError, match="`mode` = \"hover\": unknown operation mode: expected one of"):
         cfsr.run_scenario(mode="hover")
 
     def broken(t, q, v, tau):

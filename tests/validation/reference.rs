@@ -3,7 +3,8 @@
 
 use std::collections::BTreeSet;
 
-use cfsr::mission::{scenario_reference_markdown, BodyOverride, ModeSwitch, Scenario, FIELDS};
+use cfsr::core::control::OperationMode;
+use cfsr::mission::{scenario_reference_markdown, BodyOverride, ModeSwitch, Scenario, TargetDynamics, FIELDS};
 
 /// `robot.bodies.NAME.LEAF` as the key table writes it, `robot.bodies.<name>.LEAF`.
 fn named_table_key(key: &str) -> String {
@@ -60,7 +61,7 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
     s.arm.joint_targets = Some(vec![0.1; 7]);
     s.limits.joint_torque = Some(10.0);
     s.output.mcap = Some("run.mcap".into());
-    s.target.dynamics = "free".into();
+    s.target.dynamics = TargetDynamics::Free;
     s.capture.close_time = Some(45.0);
     s.capture.load_limit_force = Some(20.0);
     s.capture.load_limit_torque = Some(20.0);
@@ -68,7 +69,7 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
         "base".into(),
         BodyOverride { mass: Some(500.0), com: Some([0.0; 3]), inertia: Some([100.0, 110.0, 120.0, 0.0, 0.0, 0.0]) },
     );
-    s.mode.switches.push(ModeSwitch { t: 10.0, mode: "free_floating".into() });
+    s.mode.switches.push(ModeSwitch { t: 10.0, mode: OperationMode::FreeFloating });
     let table: toml::Table = toml::from_str(&s.to_toml()).unwrap();
     let mut serialised = BTreeSet::new();
     leaf_keys("", &table, &mut serialised);

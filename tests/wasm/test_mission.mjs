@@ -121,7 +121,7 @@ test('Mission.with_robot flies a URDF robot as native `cfsr run` with robot.urdf
 
 test('bad input throws an Error naming the cause and changes nothing', () => {
   const mission = new Mission();
-  assert.throws(() => mission.set_mode('drifting'), /unknown mode "drifting".*free_floating/);
+  assert.throws(() => mission.set_mode('drifting'), /`mode` = "drifting": unknown operation mode: expected one of .*"free_floating"/);
   assert.throws(() => new Mission('[simulation]\ndt = -1.0\n'), /simulation\.dt/);
   assert.throws(() => new Mission('[orbit]\nheight = 5.0\n'), /height/);
   assert.throws(() => new Mission('[robot]\nurdf = "arm.urdf"\n'), /Robot\.from_urdf_string/);

@@ -4,8 +4,9 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use cfsr::core::control::OperationMode;
 use cfsr::core::Error;
-use cfsr::mission::{Mission, MissionError, RunObserver, RunRecord, Scenario, StepSample, MODE_NAMES};
+use cfsr::mission::{Mission, MissionError, RunObserver, RunRecord, Scenario, StepSample};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -132,11 +133,12 @@ pub fn run_scenario<'py>(
         (None, None) => Ok(Scenario::default()),
     }
     .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    if let Some(m) = mode {
-        if !MODE_NAMES.contains(&m) {
-            return Err(PyValueError::new_err(format!("unknown mode {m:?}: expected one of {MODE_NAMES:?}")));
-        }
-    }
+    let mode = match mode {
+        None => None,
+        Some(name) => Some(
+            name.parse::<OperationMode>().map_err(|e| PyValueError::new_err(format!("`mode` = {name:.60?}: {e}")))?,
+        ),
+    };
     if !allow_large {
         check_size(&scenario, mcap.is_some())?;
     }

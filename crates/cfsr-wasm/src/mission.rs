@@ -1,8 +1,10 @@
 //! `Mission`: a scenario flown live, step by step, in any operation mode (the facade's
 //! `cfsr::mission::MissionRun`, as `cfsr run` and Python's `run_scenario`).
 
+use cfsr::core::control::OperationMode;
 use cfsr::mission::{
     summary_table, target_size_m, Mission as CoreMission, MissionError, MissionRun, Scenario, StepSample,
+    TargetDynamics,
 };
 use wasm_bindgen::prelude::*;
 
@@ -155,7 +157,14 @@ impl Mission {
     /// Forces `mode` from the next step on (`undefined`: back to the scenario's schedule). A
     /// free-flying phase holds the base pose it starts from. Throws on an unknown name.
     pub fn set_mode(&mut self, mode: Option<String>) -> Result<(), JsError> {
-        self.run.set_mode(mode.as_deref()).map_err(|e| JsError::new(&e.to_string()))
+        let mode = match mode.as_deref() {
+            None => None,
+            Some(name) => {
+                Some(name.parse::<OperationMode>().map_err(|e| JsError::new(&format!("`mode` = {name:.60?}: {e}")))?)
+            }
+        };
+        self.run.set_mode(mode);
+        Ok(())
     }
 
     /// Replaces the state at the current time, between steps (e.g. a joint posed by hand):
@@ -167,7 +176,7 @@ impl Mission {
     /// The mode of the last evaluated step.
     #[wasm_bindgen(getter)]
     pub fn mode(&self) -> String {
-        self.run.mode().to_owned()
+        self.run.mode().name().to_owned()
     }
 
     /// Scenario name.
@@ -242,7 +251,7 @@ impl Mission {
     /// Whether the target is a free body (`target.dynamics = "free"`, docs/capture.md).
     #[wasm_bindgen(getter)]
     pub fn free_target(&self) -> bool {
-        self.run.mission().scenario.target.dynamics == "free"
+        self.run.mission().scenario.target.dynamics == TargetDynamics::Free
     }
 
     /// The free target's CoM at the last evaluated step (3, m, LVLH); empty with a prescribed

@@ -5,7 +5,7 @@
 use toml::{Table, Value};
 
 use super::fields::{Field, Kind, Limit, FIELDS, MAX_STEP_TIMES_RATE};
-use super::{Scenario, ScenarioError};
+use super::{ArmTaskKind, Scenario, ScenarioError, TargetDynamics};
 use crate::input::{quote_number, quote_text};
 
 /// Checks every key of `table` (a parsed scenario file or a serialised [`Scenario`]):
@@ -398,7 +398,8 @@ pub fn check_together(s: &Scenario) -> Result<(), ScenarioError> {
             ),
         );
     }
-    if s.capture.close_time.is_some() && (s.target.dynamics != "free" || s.arm.task != "grasp") {
+    if s.capture.close_time.is_some() && (s.target.dynamics != TargetDynamics::Free || s.arm.task != ArmTaskKind::Grasp)
+    {
         return fail(
             vec!["capture.close_time", "target.dynamics", "arm.task"],
             "`capture.close_time` needs `target.dynamics` = \"free\" and `arm.task` = \"grasp\"".into(),
@@ -418,7 +419,7 @@ pub fn check_together(s: &Scenario) -> Result<(), ScenarioError> {
         }
     }
     match (&s.arm.joint_targets, &s.arm.initial_joints) {
-        (None, _) if s.arm.task == "joints" => fail(
+        (None, _) if s.arm.task == ArmTaskKind::Joints => fail(
             vec!["arm.joint_targets", "arm.task"],
             "`arm.joint_targets` is required with `arm.task` = \"joints\"".into(),
         ),

@@ -2,7 +2,10 @@
 //! absent, and a one-line description. The same table drives validation ([`super::check`])
 //! and the reference page ([`super::reference`]).
 
+use cfsr_core::control::OperationMode;
 use cfsr_core::orbit::RelativeGravity;
+
+use super::{ArmTaskKind, TargetDynamics};
 
 /// One end of a numeric range.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,13 +99,6 @@ pub struct Field {
     /// One-line description.
     pub doc: &'static str,
 }
-
-/// Mode names accepted in scenario files.
-pub const MODE_NAMES: [&str; 3] = ["controlled_floating", "free_flying", "free_floating"];
-/// Target dynamics names.
-pub const TARGET_DYNAMICS: [&str; 2] = ["prescribed", "free"];
-/// Arm task names.
-pub const TASK_NAMES: [&str; 3] = ["grasp", "hold", "joints"];
 
 /// Largest closed-loop rate times the step, `dt · max(gains)`: the step must resolve the
 /// fastest loop (checked when a scenario is loaded).
@@ -236,7 +232,7 @@ pub const FIELDS: &[Field] = &[
     field("target.size", vec3(Gt(0.0), Ge(100.0)), "m", "Box size of the target, for drawing."),
     field(
         "target.dynamics",
-        Kind::Choice(&TARGET_DYNAMICS),
+        Kind::Choice(&TargetDynamics::NAMES),
         "",
         "Kinematic tumble at the constant `target.angular_velocity`, or a free rigid body under the environment.",
     ),
@@ -287,9 +283,9 @@ pub const FIELDS: &[Field] = &[
         "unlimited",
         "Largest moment of the arm on the base (about the base origin) once the grasp engaged.",
     ),
-    field("mode.initial", Kind::Choice(&MODE_NAMES), "", "Operation mode at t = 0."),
+    field("mode.initial", Kind::Choice(&OperationMode::NAMES), "", "Operation mode at t = 0."),
     field("mode.switches[].t", real(Ge(0.0), Ge(MAX_TIME_S)), "s", "Time of a mode switch (switches in time order)."),
-    field("mode.switches[].mode", Kind::Choice(&MODE_NAMES), "", "Mode from that time on."),
+    field("mode.switches[].mode", Kind::Choice(&OperationMode::NAMES), "", "Mode from that time on."),
     field(
         "base.start_position",
         vec3(Ge(-FAR_M), Ge(FAR_M)),
@@ -310,7 +306,7 @@ pub const FIELDS: &[Field] = &[
     ),
     field(
         "arm.task",
-        Kind::Choice(&TASK_NAMES),
+        Kind::Choice(&ArmTaskKind::NAMES),
         "",
         "Grasp the grasp point, hold the initial joints, or move to `arm.joint_targets`.",
     ),

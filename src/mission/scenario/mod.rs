@@ -5,6 +5,7 @@
 
 mod bodies;
 mod check;
+mod choices;
 mod error;
 mod fields;
 mod reference;
@@ -14,11 +15,13 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::core::control::OperationMode;
+use crate::core::orbit::RelativeGravity;
+
 pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
+pub use choices::{ArmTaskKind, TargetDynamics};
 pub use error::ScenarioError;
-pub use fields::{
-    Field, Kind, Limit, FIELDS, MAX_GRASP_STEP_TIMES_RATE, MAX_STEP_TIMES_RATE, MODE_NAMES, TARGET_DYNAMICS, TASK_NAMES,
-};
+pub use fields::{Field, Kind, Limit, FIELDS, MAX_GRASP_STEP_TIMES_RATE, MAX_STEP_TIMES_RATE};
 pub use reference::scenario_reference_markdown;
 
 /// Largest scenario file or text accepted, in bytes.
@@ -119,7 +122,7 @@ pub struct EnvironmentSpec {
     /// Orbit and environment on (default) or free space.
     pub enabled: bool,
     /// `"nonlinear"`, `"linear"` or `"off"`.
-    pub relative_gravity: String,
+    pub relative_gravity: RelativeGravity,
     /// Gravity-gradient torques.
     pub gravity_gradient: bool,
     /// J2 difference (and J2 on the target).
@@ -128,7 +131,7 @@ pub struct EnvironmentSpec {
 
 impl Default for EnvironmentSpec {
     fn default() -> Self {
-        Self { enabled: true, relative_gravity: "nonlinear".into(), gravity_gradient: true, j2: false }
+        Self { enabled: true, relative_gravity: RelativeGravity::Nonlinear, gravity_gradient: true, j2: false }
     }
 }
 
@@ -145,7 +148,7 @@ pub struct TargetSpec {
     /// Box size for drawing (m).
     pub size: [f64; 3],
     /// `"prescribed"` (constant tumble) or `"free"` (rigid body under the environment).
-    pub dynamics: String,
+    pub dynamics: TargetDynamics,
     /// Mass of the free target (kg).
     pub mass: f64,
     /// Moments of inertia `[Ixx, Iyy, Izz]` about the CoM, body axes (kg m²).
@@ -161,7 +164,7 @@ impl Default for TargetSpec {
             angular_velocity: [0.0, 0.0, 0.2f64.to_radians()],
             grasp_point: [0.0, -0.95, 0.0],
             size: [1.5, 1.5, 1.5],
-            dynamics: "prescribed".into(),
+            dynamics: TargetDynamics::Prescribed,
             mass: 300.0,
             inertia: [110.0, 120.0, 130.0],
             inertia_products: [0.0, 0.0, 0.0],
@@ -238,7 +241,7 @@ pub struct ModeSwitch {
     /// Time of the switch (s).
     pub t: f64,
     /// New mode.
-    pub mode: String,
+    pub mode: OperationMode,
 }
 
 /// `[mode]`: `"controlled_floating"`, `"free_flying"` (holds the base pose it has when the
@@ -247,14 +250,14 @@ pub struct ModeSwitch {
 #[serde(deny_unknown_fields, default)]
 pub struct ModeSpec {
     /// Mode at t = 0.
-    pub initial: String,
+    pub initial: OperationMode,
     /// Later switches, in time order.
     pub switches: Vec<ModeSwitch>,
 }
 
 impl Default for ModeSpec {
     fn default() -> Self {
-        Self { initial: "controlled_floating".into(), switches: Vec::new() }
+        Self { initial: OperationMode::ControlledFloating, switches: Vec::new() }
     }
 }
 
@@ -301,7 +304,7 @@ pub struct ArmSpec {
     /// Initial joint positions (rad or m), one per joint; default folded for the servicer.
     pub initial_joints: Option<Vec<f64>>,
     /// `"grasp"`, `"hold"` or `"joints"`.
-    pub task: String,
+    pub task: ArmTaskKind,
     /// Start of the reach (s).
     pub reach_start: f64,
     /// End of the reach (s).
@@ -312,7 +315,13 @@ pub struct ArmSpec {
 
 impl Default for ArmSpec {
     fn default() -> Self {
-        Self { initial_joints: None, task: "grasp".into(), reach_start: 70.0, reach_end: 125.0, joint_targets: None }
+        Self {
+            initial_joints: None,
+            task: ArmTaskKind::Grasp,
+            reach_start: 70.0,
+            reach_end: 125.0,
+            joint_targets: None,
+        }
     }
 }
 
@@ -475,7 +484,7 @@ impl Scenario {
         let (sin, cos) = (-0.5 * rate * s.arm.reach_end).sin_cos();
         s.target.attitude = [0.0, 0.0, sin, cos];
         s.target.angular_velocity = [0.0, 0.0, rate];
-        s.target.dynamics = "free".into();
+        s.target.dynamics = TargetDynamics::Free;
         s.target.mass = 400.0;
         s.target.inertia = [180.0, 200.0, 220.0];
         s.capture.close_time = Some(s.arm.reach_end);

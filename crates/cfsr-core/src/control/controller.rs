@@ -28,15 +28,60 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// Which operation mode this is.
+    pub fn operation_mode(&self) -> OperationMode {
+        match self {
+            Mode::FreeFloating => OperationMode::FreeFloating,
+            Mode::FreeFlying(_) => OperationMode::FreeFlying,
+            Mode::ControlledFloating => OperationMode::ControlledFloating,
+        }
+    }
+
     /// `"free_floating"`, `"free_flying"` or `"controlled_floating"`.
     pub fn name(&self) -> &'static str {
+        self.operation_mode().name()
+    }
+}
+
+/// An operation mode by name, without its data (docs/model.md#operation-modes): what a
+/// scenario, the CLI and the bindings select.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum OperationMode {
+    /// The base tracks its trajectory while the arm moves.
+    ControlledFloating,
+    /// The base holds the pose it has when the mode starts.
+    FreeFlying,
+    /// No base wrench.
+    FreeFloating,
+}
+
+impl OperationMode {
+    /// Every mode, in the order of [`OperationMode::NAMES`].
+    pub const ALL: [OperationMode; 3] =
+        [OperationMode::ControlledFloating, OperationMode::FreeFlying, OperationMode::FreeFloating];
+    /// The accepted names: `"controlled_floating"`, `"free_flying"`, `"free_floating"`.
+    pub const NAMES: [&'static str; 3] = ["controlled_floating", "free_flying", "free_floating"];
+
+    /// Snake-case name, as accepted by [`str::parse`] and used in scenario files.
+    pub fn name(self) -> &'static str {
         match self {
-            Mode::FreeFloating => "free_floating",
-            Mode::FreeFlying(_) => "free_flying",
-            Mode::ControlledFloating => "controlled_floating",
+            OperationMode::ControlledFloating => "controlled_floating",
+            OperationMode::FreeFlying => "free_flying",
+            OperationMode::FreeFloating => "free_floating",
+        }
+    }
+
+    /// The controller's mode; `hold` is the base pose a free-flying phase keeps.
+    pub fn with_hold(self, hold: Pose) -> Mode {
+        match self {
+            OperationMode::ControlledFloating => Mode::ControlledFloating,
+            OperationMode::FreeFlying => Mode::FreeFlying(hold),
+            OperationMode::FreeFloating => Mode::FreeFloating,
         }
     }
 }
+
+crate::named_variants!(OperationMode, "operation mode");
 
 /// What the arm does. (Variants are stored inline: no heap in cfsr-core.)
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -8,7 +8,9 @@ mod ik;
 mod target_motion;
 mod trajectory;
 
-pub use controller::{joint_angle, ArmTask, ControlOutput, Controller, Gains, GraspTask, Limits, Mode, Pd};
+pub use controller::{
+    joint_angle, ArmTask, ControlOutput, Controller, Gains, GraspTask, Limits, Mode, OperationMode, Pd,
+};
 pub use detumble::{Detumble, LoadLimit};
 pub use ik::{resolved_rates, IkColumns, IkWeights};
 pub use target_motion::{GraspPoint, TumblingTarget};

@@ -7,7 +7,6 @@ use super::{
 use crate::{
     dynamics::{kinetic_energy, ExternalForces, RootMotion},
     integrate::ForceProvider,
-    parse::{parse_variant, UnknownVariant},
     Data, Error, Model, Result,
 };
 
@@ -39,14 +38,7 @@ impl RelativeGravity {
     }
 }
 
-impl core::str::FromStr for RelativeGravity {
-    type Err = UnknownVariant;
-
-    /// Parses one of [`RelativeGravity::NAMES`].
-    fn from_str(s: &str) -> core::result::Result<Self, Self::Err> {
-        parse_variant(s, &Self::ALL, Self::name, "relative gravity model", &Self::NAMES)
-    }
-}
+crate::named_variants!(RelativeGravity, "relative gravity model");
 
 /// The environment models whose wrenches are reported one by one (index into
 /// [`Disturbances`]).
@@ -89,14 +81,7 @@ impl Disturbance {
     }
 }
 
-impl core::str::FromStr for Disturbance {
-    type Err = UnknownVariant;
-
-    /// Parses one of [`Disturbance::NAMES`].
-    fn from_str(s: &str) -> core::result::Result<Self, Self::Err> {
-        parse_variant(s, &Self::ALL, Self::name, "disturbance model", &Self::NAMES)
-    }
-}
+crate::named_variants!(Disturbance, "disturbance model");
 
 /// Resultant of each disturbance model over all bodies: force (N) and moment about the
 /// system centre of mass (N m), both in LVLH (T) components; indexed by [`Disturbance`].

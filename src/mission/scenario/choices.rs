@@ -1,0 +1,57 @@
+//! The scenario's named choices that are not core types: each an enum parsed once, by its
+//! names (`cfsr_core::named_variants!`: `FromStr` and serde).
+
+/// `target.dynamics`: how the target moves (docs/capture.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TargetDynamics {
+    /// A constant tumble about a CoM fixed at the LVLH origin.
+    Prescribed,
+    /// A rigid body under the environment, which the servicer can capture.
+    Free,
+}
+
+impl TargetDynamics {
+    /// Every variant, in the order of [`TargetDynamics::NAMES`].
+    pub const ALL: [TargetDynamics; 2] = [TargetDynamics::Prescribed, TargetDynamics::Free];
+    /// The accepted names: `"prescribed"`, `"free"`.
+    pub const NAMES: [&'static str; 2] = ["prescribed", "free"];
+
+    /// Snake-case name, as used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            TargetDynamics::Prescribed => "prescribed",
+            TargetDynamics::Free => "free",
+        }
+    }
+}
+
+cfsr_core::named_variants!(TargetDynamics, "target dynamics");
+
+/// `arm.task`: what the arm does (docs/scenario.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ArmTaskKind {
+    /// Reach the grasp point by whole-body inverse kinematics over the reach window, then track it.
+    Grasp,
+    /// Keep the initial joints.
+    Hold,
+    /// A quintic to `arm.joint_targets` over the reach window.
+    Joints,
+}
+
+impl ArmTaskKind {
+    /// Every variant, in the order of [`ArmTaskKind::NAMES`].
+    pub const ALL: [ArmTaskKind; 3] = [ArmTaskKind::Grasp, ArmTaskKind::Hold, ArmTaskKind::Joints];
+    /// The accepted names: `"grasp"`, `"hold"`, `"joints"`.
+    pub const NAMES: [&'static str; 3] = ["grasp", "hold", "joints"];
+
+    /// Snake-case name, as used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmTaskKind::Grasp => "grasp",
+            ArmTaskKind::Hold => "hold",
+            ArmTaskKind::Joints => "joints",
+        }
+    }
+}
+
+cfsr_core::named_variants!(ArmTaskKind, "arm task");
