@@ -73,10 +73,8 @@ impl Mission {
                 Some(a) => TargetOrbit::keplerian(KeplerianElements::new(a, o.e, o.i, o.raan, o.argp, o.nu), EARTH_MU),
             }
             .map_err(|source| MissionError::Refused { key: "`orbit`", source })?;
-            Some(
-                Environment::new(orbit, scenario.environment.relative_gravity, scenario.environment.gravity_gradient)
-                    .with_j2(scenario.environment.j2),
-            )
+            let environment = scenario.environment.build(orbit);
+            Some(environment.map_err(|source| MissionError::Refused { key: "`environment`", source })?)
         } else {
             None
         };

@@ -138,8 +138,9 @@ def test_environment_attributes():
     env = cfsr.Environment(orbit=orbit, relative_gravity="linear", gravity_gradient=False)
     assert env.relative_gravity == "linear" and env.gravity_gradient is False
     assert env.orbit.mean_motion == orbit.mean_motion
-    assert cfsr.Environment(orbit, relative_gravity=None).relative_gravity is None
-    assert cfsr.Environment(orbit, relative_gravity="off").relative_gravity is None
+    with pytest.warns(DeprecationWarning, match="relative_gravity=None"):
+        assert cfsr.Environment(orbit, relative_gravity=None).relative_gravity == "off"
+    assert cfsr.Environment(orbit, relative_gravity="off").relative_gravity == "off"
     assert "Environment(" in repr(env) and "Orbit(" in repr(orbit)
 
 
@@ -509,8 +510,9 @@ def test_perturbation_models_and_their_reports(block):
     env = cfsr.Environment(
         orbit,
         j2=True,
-        drag={"cd": 2.2, "area": 4.0, "center_of_pressure": [0.3, 0.0, 0.0], "target_ballistic_coefficient": 0.01},
-        srp={"cr": 1.5, "area": 4.0, "sun_direction": [0.0, 2.0, 0.0], "target_area_to_mass": 0.01},
+        drag={"cd": 2.2, "area_m2": 4.0, "center_of_pressure_b_m": [0.3, 0.0, 0.0],
+              "target_ballistic_coefficient_m2_per_kg": 0.01},
+        srp={"cr": 1.5, "area_m2": 4.0, "sun_direction_eci": [0.0, 2.0, 0.0], "target_area_to_mass_m2_per_kg": 0.01},
     )
     assert env.j2 and "Drag" in repr(env) and "SolarRadiation" in repr(env)
     # A perturbed target: the orbit plane turns (Omega_x != 0), and its acceleration is not
@@ -535,12 +537,25 @@ def test_perturbation_models_and_their_reports(block):
     np.testing.assert_allclose(
         out["target_position_eci"][-1], env.target_state(out["t"][-1])["position_eci"], rtol=0, atol=1e-6
     )
-    with pytest.raises(ValueError, match='unknown drag key "cdd"'):
+    with pytest.raises(ValueError, match="unknown key `environment.drag.cdd`"):
         cfsr.Environment(orbit, drag={"cdd": 2.0})
-    with pytest.raises(ValueError, match="srp `area` must be a number"):
-        cfsr.Environment(orbit, srp={"area": "big"})
-    with pytest.raises(ValueError, match="drag parameters"):
-        cfsr.Environment(orbit, drag={"scale_height": -1.0})
+    with pytest.raises(ValueError, match="`environment.srp.area_m2` = \"big\": expected a number"):
+        cfsr.Environment(orbit, srp={"area_m2": "big"})
+    with pytest.raises(ValueError, match="`environment.drag.scale_height_m` = -1: expected"):
+        cfsr.Environment(orbit, drag={"scale_height_m": -1.0})
+    with pytest.raises(ValueError, match="solar radiation sun direction"):
+        cfsr.Environment(orbit, srp={"sun_direction_eci": [0.0, 0.0, 0.0]})
+    # The names without units still work, with a warning, and describe the same environment.
+    with pytest.warns(DeprecationWarning) as caught:
+        old = cfsr.Environment(orbit, drag={"area": 4.0, "rho0": 1e-12})
+    assert [str(w.message) for w in caught] == [
+        "drag key `area` is deprecated: use `area_m2`",
+        "drag key `rho0` is deprecated: use `rho0_kg_per_m3`",
+    ]
+    assert all(w.filename == __file__ for w in caught)  # attributed to the caller
+    assert repr(old) == repr(cfsr.Environment(orbit, drag={"area_m2": 4.0, "rho0_kg_per_m3": 1e-12}))
+    with pytest.raises(ValueError, match="give `area_m2` or its old name `area`, not both"):
+        cfsr.Environment(orbit, drag={"area": 4.0, "area_m2": 4.0})
 
 
 def test_jacobi_integral_is_reported_and_conserved(block):

@@ -4,7 +4,9 @@
 use std::collections::BTreeSet;
 
 use cfsr::core::control::OperationMode;
-use cfsr::mission::{scenario_reference_markdown, BodyOverride, ModeSwitch, Scenario, TargetDynamics, FIELDS};
+use cfsr::mission::{
+    scenario_reference_markdown, BodyOverride, DragSpec, ModeSwitch, Scenario, SrpSpec, TargetDynamics, FIELDS,
+};
 
 /// `robot.bodies.NAME.LEAF` as the key table writes it, `robot.bodies.<name>.LEAF`.
 fn named_table_key(key: &str) -> String {
@@ -64,6 +66,8 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
     s.target.dynamics = TargetDynamics::Free;
     s.capture.close_time = Some(45.0);
     s.capture.load_limit_force = Some(20.0);
+    s.environment.drag = Some(DragSpec::default());
+    s.environment.srp = Some(SrpSpec::default());
     s.capture.load_limit_torque = Some(20.0);
     s.robot.bodies.insert(
         "base".into(),

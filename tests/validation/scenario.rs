@@ -1,7 +1,7 @@
 //! Scenario values: every key's range, generated from the key table, and the rules between
 //! keys (orbit below the surface, step against the closed-loop rates, lengths).
 
-use cfsr::mission::{Field, Kind, Limit, Scenario, ScenarioError, FIELDS};
+use cfsr::mission::{Field, Kind, Limit, Mission, Scenario, ScenarioError, FIELDS};
 
 /// The body named in the documents of `KEY.<name>.LEAF` fields (the default servicer's base).
 const BODY: &str = "base";
@@ -245,4 +245,26 @@ fn messages_are_one_short_line_with_short_numbers_and_names() {
     // A name with a newline stays on one line.
     let m = rejected("[mode]\ninitial = \"a\\nb\"\n", &["mode.initial"]);
     assert!(!m.contains('\n'), "{m}");
+}
+
+#[test]
+fn the_drag_and_srp_sections_reach_the_mission_environment_with_their_defaults() {
+    let text = "[environment.drag]\narea_m2 = 4.0\nrho0_kg_per_m3 = 1e-12\n\n[environment.srp]\nsun_direction_eci = [0.0, 2.0, 0.0]\n";
+    let s = Scenario::from_toml(text, None).unwrap();
+    let mission = Mission::new(&s).unwrap();
+    let env = mission.environment().unwrap();
+    let drag = env.drag().unwrap();
+    // The given keys, and the documented defaults for the others (docs/scenario.md).
+    assert_eq!((drag.area, drag.atmosphere.reference_density, drag.drag_coefficient), (4.0, 1e-12, 2.2));
+    assert_eq!((drag.atmosphere.reference_altitude, drag.atmosphere.scale_height), (500e3, 60e3));
+    let srp = env.srp().unwrap();
+    assert_eq!((srp.sun_direction_eci.y, srp.reflectivity, srp.sun_distance), (1.0, 1.5, 149_597_870_700.0));
+    assert!(Mission::new(&Scenario::default()).unwrap().environment().unwrap().drag().is_none());
+    // Keys of a sub-section are checked as any other.
+    rejected("[environment.drag]\ncdd = 1.0\n", &["unknown key `environment.drag.cdd`"]);
+    rejected("[environment.drag]\narea_m2 = -1.0\n", &["`environment.drag.area_m2` = -1"]);
+    rejected("[environment]\ndrag = 3.0\n", &["`environment.drag`", "a table"]);
+    let zero_sun = Scenario::from_toml("[environment.srp]\nsun_direction_eci = [0.0, 0.0, 0.0]\n", None).unwrap();
+    let refused = Mission::new(&zero_sun).map(|_| ()).unwrap_err().to_string();
+    assert!(refused.contains("environment") && refused.contains("sun direction"), "{refused}");
 }

@@ -279,7 +279,14 @@ test('bad inputs throw Errors with the core message', () => {
   assert.throws(() => robot.forward_dynamics_batch(Q, V.subarray(1), V), { message: `\`V\` has length ${2 * robot.nv - 1}, expected ${2 * robot.nv}` });
   Q[robot.nq + 3] = 5;
   assert.throws(() => robot.forward_dynamics_batch(Q, V, V), /^Error: forward_dynamics_batch: row 1: .*quaternion/);
-  assert.throws(() => new Environment(Orbit.circular(5e5), 'quadratic'), /`relative_gravity` = "quadratic": unknown relative gravity model: expected one of "nonlinear", "linear", "off"/);
+  assert.throws(() => new Environment(Orbit.circular(5e5), 'quadratic'), /`environment.relative_gravity` = "quadratic": expected one of "nonlinear", "linear", "off"/);
+  // The drag and SRP sections of a scenario's [environment], checked key by key as there.
+  const orbit = Orbit.circular(5e5);
+  assert.equal(new Environment(orbit, undefined, undefined, true, { cd: 2.2, area_m2: 4 }, { area_m2: 4 }).j2, true);
+  assert.throws(() => new Environment(orbit, 'nonlinear', true, false, { cdd: 1 }), /unknown key `environment.drag.cdd`/);
+  assert.throws(() => new Environment(orbit, 'nonlinear', true, false, { area_m2: -1 }), /`environment.drag.area_m2` = -1: expected/);
+  assert.throws(() => new Environment(orbit, 'nonlinear', true, false, undefined, 'big'), /`srp` must be an object/);
+  assert.throws(() => new Environment(orbit, 'nonlinear', true, false, undefined, { sun_direction_eci: [0, 0, 0] }), /sun direction/);
 });
 
 test('DynamicsWorkspace: bad inputs throw Errors with the core message and leave the outputs', () => {

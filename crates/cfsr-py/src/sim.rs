@@ -9,10 +9,11 @@ use std::time::{Duration, Instant};
 
 use cfsr::core::integrate::Tolerances;
 use cfsr::core::orbit::{
-    Atmosphere, Disturbance, Drag, Environment as CoreEnvironment, KeplerianElements, RelativeGravity, SolarRadiation,
-    TargetOrbit, TargetState, ASTRONOMICAL_UNIT, EARTH_MU, EARTH_RADIUS,
+    Disturbance, Environment as CoreEnvironment, KeplerianElements, RelativeGravity, TargetOrbit, TargetState,
+    EARTH_MU, EARTH_RADIUS,
 };
 use cfsr::core::{Error, MAX_NQ, MAX_NV};
+use cfsr::mission::EnvironmentSpec;
 use cfsr::sim::{Control, Integrator, Recording, Simulator as CoreSimulator, Stop};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
@@ -161,108 +162,96 @@ fn target_state_dict<'py>(py: Python<'py>, s: &TargetState) -> PyResult<Bound<'p
 // ---------------------------------------------------------------------------------------------
 // Environment
 
-/// Reads the optional keys of a parameter dict, rejecting unknown ones by name.
-struct Params<'a, 'py> {
-    what: &'static str,
-    dict: &'a Bound<'py, PyDict>,
+/// The keys of `drag` and `srp` dicts before they carried their units, and their names now
+/// (docs/python.md#orbit-environment-and-simulator): accepted with a `DeprecationWarning`.
+const DEPRECATED_KEYS: [(&str, &str, &str); 11] = [
+    ("drag", "area", "area_m2"),
+    ("drag", "center_of_pressure", "center_of_pressure_b_m"),
+    ("drag", "target_ballistic_coefficient", "target_ballistic_coefficient_m2_per_kg"),
+    ("drag", "rho0", "rho0_kg_per_m3"),
+    ("drag", "h0", "h0_m"),
+    ("drag", "scale_height", "scale_height_m"),
+    ("srp", "area", "area_m2"),
+    ("srp", "center_of_pressure", "center_of_pressure_b_m"),
+    ("srp", "sun_direction", "sun_direction_eci"),
+    ("srp", "sun_distance", "sun_distance_m"),
+    ("srp", "target_area_to_mass", "target_area_to_mass_m2_per_kg"),
+];
+
+/// A Python value as the TOML value of scenario key `key` (bool, int, float, str, sequences of
+/// them); the scenario's checks then judge it.
+fn toml_value(key: &str, x: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if let Ok(b) = x.cast::<pyo3::types::PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if let Ok(i) = x.extract::<i64>() {
+        return Ok(toml::Value::Integer(i));
+    }
+    if let Ok(f) = x.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    if let Ok(text) = x.extract::<String>() {
+        return Ok(toml::Value::String(text));
+    }
+    if let Ok(items) = x.try_iter() {
+        return items.map(|item| toml_value(key, &item?)).collect::<PyResult<Vec<_>>>().map(toml::Value::Array);
+    }
+    Err(PyValueError::new_err(format!(
+        "`{key}` must be a number, a bool, a string or a sequence, not {}",
+        x.get_type()
+    )))
 }
 
-impl<'py> Params<'_, 'py> {
-    fn check_keys(&self, known: &[&str]) -> PyResult<()> {
-        for key in self.dict.keys() {
-            let key: String = key.extract()?;
-            if !known.contains(&key.as_str()) {
+/// A `drag` or `srp` dict as its `[environment.SECTION]` table, deprecated keys renamed.
+fn section_table(py: Python<'_>, section: &str, dict: &Bound<'_, PyDict>) -> PyResult<toml::Table> {
+    let mut table = toml::Table::new();
+    for (key, value) in dict.iter() {
+        let mut key: String =
+            key.extract().map_err(|_| PyValueError::new_err(format!("{section} keys must be strings")))?;
+        if let Some((_, old, new)) = DEPRECATED_KEYS.iter().find(|(s, old, _)| *s == section && *old == key) {
+            if dict.contains(*new)? {
                 return Err(PyValueError::new_err(format!(
-                    "unknown {} key {key:?}: expected one of {known:?}",
-                    self.what
+                    "{section}: give `{new}` or its old name `{old}`, not both"
                 )));
             }
+            let message = std::ffi::CString::new(format!("{section} key `{old}` is deprecated: use `{new}`"))?;
+            PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(), &message, 1)?;
+            key = (*new).to_owned();
         }
-        Ok(())
+        let value = toml_value(&format!("environment.{section}.{key}"), &value)?;
+        table.insert(key, value);
     }
-
-    fn number(&self, key: &str, default: f64) -> PyResult<f64> {
-        match self.dict.get_item(key)? {
-            Some(x) => {
-                x.extract().map_err(|_| PyValueError::new_err(format!("{} `{key}` must be a number", self.what)))
-            }
-            None => Ok(default),
-        }
-    }
-
-    fn vector(&self, key: &str, default: [f64; 3]) -> PyResult<nalgebra::Vector3<f64>> {
-        let v: [f64; 3] = match self.dict.get_item(key)? {
-            Some(x) => {
-                x.extract().map_err(|_| PyValueError::new_err(format!("{} `{key}` must be 3 numbers", self.what)))?
-            }
-            None => default,
-        };
-        Ok(v.into())
-    }
-}
-
-const DRAG_KEYS: [&str; 7] =
-    ["cd", "area", "center_of_pressure", "target_ballistic_coefficient", "rho0", "h0", "scale_height"];
-const SRP_KEYS: [&str; 6] =
-    ["cr", "area", "center_of_pressure", "sun_direction", "sun_distance", "target_area_to_mass"];
-
-fn parse_drag(dict: &Bound<'_, PyDict>) -> PyResult<Drag> {
-    let p = Params { what: "drag", dict };
-    p.check_keys(&DRAG_KEYS)?;
-    let d = Atmosphere::LEO_500KM;
-    Ok(Drag {
-        atmosphere: Atmosphere {
-            reference_density: p.number("rho0", d.reference_density)?,
-            reference_altitude: p.number("h0", d.reference_altitude)?,
-            scale_height: p.number("scale_height", d.scale_height)?,
-        },
-        drag_coefficient: p.number("cd", 2.2)?,
-        area: p.number("area", 0.0)?,
-        center_of_pressure_b: p.vector("center_of_pressure", [0.0; 3])?,
-        target_ballistic_coefficient: p.number("target_ballistic_coefficient", 0.0)?,
-    })
-}
-
-fn parse_srp(dict: &Bound<'_, PyDict>) -> PyResult<SolarRadiation> {
-    let p = Params { what: "srp", dict };
-    p.check_keys(&SRP_KEYS)?;
-    Ok(SolarRadiation {
-        sun_direction_eci: p.vector("sun_direction", [1.0, 0.0, 0.0])?,
-        sun_distance: p.number("sun_distance", ASTRONOMICAL_UNIT)?,
-        reflectivity: p.number("cr", 1.5)?,
-        area: p.number("area", 0.0)?,
-        center_of_pressure_b: p.vector("center_of_pressure", [0.0; 3])?,
-        target_area_to_mass: p.number("target_area_to_mass", 0.0)?,
-    })
+    Ok(table)
 }
 
 /// The orbital environment of a robot working relative to a target on ``orbit``: ``q`` and
 /// ``v`` then live in the target's Hill LVLH frame (x radial out, y along-track, z orbit
 /// normal), rotating with the orbit; its fictitious forces always act.
 ///
+/// The same description as a scenario's ``[environment]`` (docs/scenario.md), with the same
+/// defaults, checks and builder:
+///
 /// * ``relative_gravity``: differential gravity on every body: ``"nonlinear"`` (exact
 ///   two-body difference, the default), ``"linear"`` (Clohessy-Wiltshire consistent) or
-///   ``None`` / ``"off"`` (none: only the rotating frame's fictitious forces).
+///   ``"off"`` (none: only the rotating frame's fictitious forces; ``None``, deprecated, is
+///   ``"off"``).
 /// * ``gravity_gradient``: gravity-gradient torque on every body (linear form with
 ///   ``"linear"``, exact otherwise).
 /// * ``j2``: the J2 difference on every body; the target is then propagated with J2.
-/// * ``drag``: None or a dict (all optional) ``cd`` (2.2), ``area`` (m^2, 0),
-///   ``center_of_pressure`` (base frame, m), ``target_ballistic_coefficient`` (Cd A / m of
-///   the target, m^2/kg, 0), exponential atmosphere ``rho0`` (kg/m^3, 5e-13), ``h0`` (m,
-///   500e3), ``scale_height`` (m, 60e3). Drag on the base at the centre of pressure minus the
+/// * ``drag``: None or a dict of the keys of ``[environment.drag]`` (all optional): ``cd``
+///   (2.2), ``area_m2`` (0), ``center_of_pressure_b_m`` (base frame), ``target_ballistic_coefficient_m2_per_kg``
+///   (Cd A / m of the target, 0), exponential atmosphere ``rho0_kg_per_m3`` (5e-13), ``h0_m``
+///   (500e3), ``scale_height_m`` (60e3). Drag on the base at the centre of pressure minus the
 ///   target's drag acceleration on every body (docs/model.md#drag).
-/// * ``srp``: None or a dict ``cr`` (1.5), ``area`` (m^2, 0), ``center_of_pressure`` (base
-///   frame, m), ``sun_direction`` (ECI unit vector Earth -> Sun, [1, 0, 0]),
-///   ``sun_distance`` (m, 1 AU), ``target_area_to_mass`` (Cr A / m of the target, m^2/kg, 0);
-///   cylindrical Earth shadow (docs/model.md#srp).
+/// * ``srp``: None or a dict of the keys of ``[environment.srp]``: ``cr`` (1.5), ``area_m2``
+///   (0), ``center_of_pressure_b_m`` (base frame), ``sun_direction_eci`` (Earth -> Sun,
+///   [1, 0, 0]), ``sun_distance_m`` (1 AU), ``target_area_to_mass_m2_per_kg`` (Cr A / m of the
+///   target, 0); cylindrical Earth shadow (docs/model.md#srp).
+///
+/// The keys without units (``area``, ``rho0``, ...) are deprecated aliases.
 #[pyclass(frozen, module = "cfsr", name = "Environment")]
 pub struct Environment {
     inner: CoreEnvironment,
-}
-
-/// The model's name (`RelativeGravity::name`), `None` for `"off"` (Python's spelling of none).
-fn relative_gravity_name(g: RelativeGravity) -> Option<&'static str> {
-    (g != RelativeGravity::Off).then(|| g.name())
 }
 
 #[pymethods]
@@ -273,6 +262,7 @@ impl Environment {
         text_signature = "(orbit, relative_gravity='nonlinear', gravity_gradient=True, j2=False, drag=None, srp=None)"
     )]
     fn py_new(
+        py: Python<'_>,
         orbit: &Bound<'_, Orbit>,
         relative_gravity: Option<String>,
         gravity_gradient: bool,
@@ -280,19 +270,25 @@ impl Environment {
         drag: Option<&Bound<'_, PyDict>>,
         srp: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let relative_gravity = match relative_gravity.as_deref() {
-            None => RelativeGravity::Off,
-            Some(name) => name.parse::<RelativeGravity>().map_err(|e| {
-                PyValueError::new_err(format!("`relative_gravity` = {name:.60?}: {e}, or None (\"off\")"))
-            })?,
+        let relative_gravity = match relative_gravity {
+            Some(name) => name,
+            None => {
+                let message = c"relative_gravity=None is deprecated: use \"off\"";
+                PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(), message, 1)?;
+                RelativeGravity::Off.name().to_owned()
+            }
         };
-        let (drag, srp) = (drag.map(parse_drag).transpose()?, srp.map(parse_srp).transpose()?);
-        let inner = CoreEnvironment::new(orbit.get().inner, relative_gravity, gravity_gradient)
-            .with_j2(j2)
-            .with_drag(drag)
-            .and_then(|e| e.with_srp(srp))
-            .map_err(core_err)?;
-        Ok(Self { inner })
+        let mut table = toml::Table::new();
+        table.insert("relative_gravity".into(), toml::Value::String(relative_gravity));
+        table.insert("gravity_gradient".into(), toml::Value::Boolean(gravity_gradient));
+        table.insert("j2".into(), toml::Value::Boolean(j2));
+        for (section, dict) in [("drag", drag), ("srp", srp)] {
+            if let Some(d) = dict {
+                table.insert(section.into(), toml::Value::Table(section_table(py, section, d)?));
+            }
+        }
+        let spec = EnvironmentSpec::from_table(table).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self { inner: spec.build(orbit.get().inner).map_err(core_err)? })
     }
 
     /// The target's state and LVLH frame ``t`` seconds after epoch (propagated with J2, drag
@@ -314,10 +310,10 @@ impl Environment {
         Orbit { inner: *self.inner.orbit() }
     }
 
-    /// ``"linear"``, ``"nonlinear"`` or None (no differential gravity).
+    /// ``"nonlinear"``, ``"linear"`` or ``"off"`` (no differential gravity).
     #[getter]
-    fn relative_gravity(&self) -> Option<&'static str> {
-        relative_gravity_name(self.inner.relative_gravity())
+    fn relative_gravity(&self) -> &'static str {
+        self.inner.relative_gravity().name()
     }
 
     /// Whether gravity-gradient torques act.
@@ -328,9 +324,9 @@ impl Environment {
 
     fn __repr__(&self) -> String {
         format!(
-            "Environment(orbit={}, relative_gravity={}, gravity_gradient={}, j2={}, drag={}, srp={})",
+            "Environment(orbit={}, relative_gravity={:?}, gravity_gradient={}, j2={}, drag={}, srp={})",
             self.orbit().__repr__(),
-            relative_gravity_name(self.inner.relative_gravity()).map_or("None".to_owned(), |s| format!("{s:?}")),
+            self.inner.relative_gravity().name(),
             py_bool(self.inner.gravity_gradient()),
             py_bool(self.inner.j2()),
             self.inner.drag().map_or("None".to_owned(), |d| format!("{d:?}")),

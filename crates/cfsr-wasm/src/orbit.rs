@@ -1,9 +1,8 @@
 //! `Orbit` and `Environment`: the target's orbit and the orbital environment
 //! (`cfsr_core::orbit`, docs/model.md#orbital-environment), as in the Python package.
 
-use cfsr_core::orbit::{
-    Environment as CoreEnvironment, KeplerianElements, RelativeGravity, TargetOrbit, EARTH_MU, EARTH_RADIUS,
-};
+use cfsr::mission::EnvironmentSpec;
+use cfsr_core::orbit::{Environment as CoreEnvironment, KeplerianElements, TargetOrbit, EARTH_MU, EARTH_RADIUS};
 use wasm_bindgen::prelude::*;
 
 /// The target's Keplerian (two-body) orbit: the motion of the reference frame the robot
@@ -12,6 +11,17 @@ use wasm_bindgen::prelude::*;
 #[derive(Clone, Copy)]
 pub struct Orbit {
     inner: TargetOrbit,
+}
+
+/// A `drag` or `srp` object as the TOML value of `[environment.SECTION]` (through its JSON).
+fn section_value(section: &str, value: &JsValue) -> Result<toml::Value, JsError> {
+    let not_object = || JsError::new(&format!("`{section}` must be an object of `[environment.{section}]` keys"));
+    let json: String = js_sys::JSON::stringify(value).map_err(|_| not_object())?.into();
+    let parsed: serde_json::Value = serde_json::from_str(&json).map_err(|_| not_object())?;
+    if !parsed.is_object() {
+        return Err(not_object());
+    }
+    toml::Value::try_from(parsed).map_err(|e| JsError::new(&format!("`{section}`: {e}")))
 }
 
 fn finite(what: &str, x: f64) -> Result<f64, JsError> {
@@ -84,26 +94,40 @@ impl Environment {
 
 #[wasm_bindgen]
 impl Environment {
-    /// `relative_gravity`: differential gravity on every body, `"nonlinear"` (exact two-body
-    /// difference; also when omitted), `"linear"` (Clohessy–Wiltshire consistent) or `"off"`
-    /// (none: only the rotating frame's fictitious forces). `gravity_gradient` (default true):
-    /// gravity-gradient torque on every body. `j2` (default false): the J2 difference on every
-    /// body, the target then propagated with J2.
+    /// The description of a scenario's `[environment]` (docs/scenario.md), with its defaults
+    /// and checks; an omitted argument takes its default. `relative_gravity`: differential
+    /// gravity on every body, `"nonlinear"` (exact two-body difference, the default),
+    /// `"linear"` (Clohessy–Wiltshire consistent) or `"off"` (none: only the rotating frame's
+    /// fictitious forces). `gravity_gradient` (default true): gravity-gradient torque on every
+    /// body. `j2` (default false): the J2 difference on every body, the target then propagated
+    /// with J2. `drag`, `srp`: an object of the keys of `[environment.drag]`,
+    /// `[environment.srp]` (e.g. `{cd: 2.2, area_m2: 4}`), or omitted for none. Throws naming
+    /// the key on an unknown key or a value out of range.
     #[wasm_bindgen(constructor)]
     pub fn new(
         orbit: &Orbit,
         relative_gravity: Option<String>,
         gravity_gradient: Option<bool>,
         j2: Option<bool>,
+        drag: JsValue,
+        srp: JsValue,
     ) -> Result<Environment, JsError> {
-        let relative_gravity = match relative_gravity.as_deref() {
-            None => RelativeGravity::Nonlinear,
-            Some(name) => name
-                .parse::<RelativeGravity>()
-                .map_err(|e| JsError::new(&format!("`relative_gravity` = {name:.60?}: {e}")))?,
-        };
-        let inner = CoreEnvironment::new(orbit.inner, relative_gravity, gravity_gradient.unwrap_or(true))
-            .with_j2(j2.unwrap_or(false));
+        let mut table = toml::Table::new();
+        if let Some(name) = relative_gravity {
+            table.insert("relative_gravity".into(), toml::Value::String(name));
+        }
+        for (key, flag) in [("gravity_gradient", gravity_gradient), ("j2", j2)] {
+            if let Some(f) = flag {
+                table.insert(key.into(), toml::Value::Boolean(f));
+            }
+        }
+        for (section, value) in [("drag", drag), ("srp", srp)] {
+            if !value.is_undefined() && !value.is_null() {
+                table.insert(section.into(), section_value(section, &value)?);
+            }
+        }
+        let spec = EnvironmentSpec::from_table(table).map_err(|e| JsError::new(&e.to_string()))?;
+        let inner = spec.build(orbit.inner).map_err(|e| JsError::new(&e.to_string()))?;
         Ok(Self { inner })
     }
 

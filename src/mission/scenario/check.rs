@@ -53,6 +53,10 @@ fn check_known_keys(table: &Table) -> Result<(), ScenarioError> {
                 check_named_tables(&key, value)?;
                 continue;
             }
+            if has_prefix(&format!("{key}.")) {
+                check_sub_section(&key, value)?;
+                continue;
+            }
             let list = format!("{key}[].");
             if !has_prefix(&list) {
                 return Err(ScenarioError::UnknownKey { key });
@@ -75,6 +79,17 @@ fn check_known_keys(table: &Table) -> Result<(), ScenarioError> {
         }
     }
     Ok(())
+}
+
+/// Checks a sub-section (`[environment.drag]`): a table whose keys are fields `KEY.LEAF`.
+fn check_sub_section(key: &str, value: &Value) -> Result<(), ScenarioError> {
+    let Value::Table(section) = value else {
+        return Err(ScenarioError::WrongType { key: key.to_owned(), expected: "a table", value: show(value) });
+    };
+    match section.keys().find(|leaf| !FIELDS.iter().any(|f| f.key == format!("{key}.{leaf}"))) {
+        Some(unknown) => Err(ScenarioError::UnknownKey { key: format!("{key}.{unknown}") }),
+        None => Ok(()),
+    }
 }
 
 /// Checks a table of named tables (`robot.bodies.<name>.mass`): each entry is a table whose
@@ -123,7 +138,14 @@ fn values_mut<'t>(table: &'t mut Table, field: &Field) -> Vec<(String, Option<&'
             .collect();
     }
     match leaf.split_once("[].") {
-        None => vec![(field.key.to_owned(), section_table.get_mut(leaf))],
+        // A key of a sub-section (`environment.drag.cd`): absent with its sub-section.
+        None => match leaf.split_once('.') {
+            Some((sub, sub_leaf)) => match section_table.get_mut(sub) {
+                Some(Value::Table(t)) => vec![(field.key.to_owned(), t.get_mut(sub_leaf))],
+                _ => vec![(field.key.to_owned(), None)],
+            },
+            None => vec![(field.key.to_owned(), section_table.get_mut(leaf))],
+        },
         Some((list, item_key)) => {
             let Some(Value::Array(items)) = section_table.get_mut(list) else {
                 return Vec::new();

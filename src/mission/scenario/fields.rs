@@ -100,6 +100,11 @@ pub struct Field {
     pub doc: &'static str,
 }
 
+/// What an `[environment.drag]` key means when absent (after its default in the section).
+const DRAG: &str = "in `[environment.drag]`; no drag without that section";
+/// What an `[environment.srp]` key means when absent (after its default in the section).
+const SRP: &str = "in `[environment.srp]`; no SRP without that section";
+
 /// Largest closed-loop rate times the step, `dt · max(gains)`: the step must resolve the
 /// fastest loop (checked when a scenario is loaded).
 pub const MAX_STEP_TIMES_RATE: f64 = 0.5;
@@ -221,6 +226,55 @@ pub const FIELDS: &[Field] = &[
     ),
     field("environment.gravity_gradient", Kind::Flag, "", "Gravity-gradient torques."),
     field("environment.j2", Kind::Flag, "", "J2 difference between each body and the target (and J2 on the target)."),
+    optional("environment.drag.cd", real(Ge(0.0), Ge(10.0)), "", DRAG, "Drag coefficient `C_d` of the base."),
+    optional("environment.drag.area_m2", real(Ge(0.0), Ge(1e4)), "m^2", DRAG, "Reference area of the base."),
+    optional(
+        "environment.drag.center_of_pressure_b_m",
+        vec3(Ge(-100.0), Ge(100.0)),
+        "m",
+        DRAG,
+        "Centre of pressure of the base, base frame: the drag force acts there.",
+    ),
+    optional(
+        "environment.drag.target_ballistic_coefficient_m2_per_kg",
+        real(Ge(0.0), Ge(10.0)),
+        "m^2/kg",
+        DRAG,
+        "The target's `C_d A / m`: its drag moves the LVLH frame (only the difference acts on the servicer).",
+    ),
+    optional(
+        "environment.drag.rho0_kg_per_m3",
+        real(Gt(0.0), Ge(1.0)),
+        "kg/m^3",
+        DRAG,
+        "Density of the exponential atmosphere at `h0_m` (5e-13: moderate solar activity at 500 km).",
+    ),
+    optional("environment.drag.h0_m", real(Ge(0.0), Ge(1e8)), "m", DRAG, "Reference altitude above the equatorial radius."),
+    optional("environment.drag.scale_height_m", real(Gt(0.0), Ge(1e8)), "m", DRAG, "Scale height of the atmosphere."),
+    optional("environment.srp.cr", real(Ge(0.0), Ge(2.0)), "", SRP, "Reflectivity coefficient `C_r` of the base (1 absorbing, 2 mirror)."),
+    optional("environment.srp.area_m2", real(Ge(0.0), Ge(1e4)), "m^2", SRP, "Area of the base facing the Sun."),
+    optional(
+        "environment.srp.center_of_pressure_b_m",
+        vec3(Ge(-100.0), Ge(100.0)),
+        "m",
+        SRP,
+        "Centre of pressure of the base, base frame.",
+    ),
+    optional(
+        "environment.srp.sun_direction_eci",
+        vec3(Limit::Unbounded, Limit::Unbounded),
+        "",
+        SRP,
+        "Direction from the Earth to the Sun, ECI (normalised; not zero), fixed over the run.",
+    ),
+    optional("environment.srp.sun_distance_m", real(Ge(1e9), Ge(1e13)), "m", SRP, "Sun distance (1 AU by default)."),
+    optional(
+        "environment.srp.target_area_to_mass_m2_per_kg",
+        real(Ge(0.0), Ge(10.0)),
+        "m^2/kg",
+        SRP,
+        "The target's `C_r A / m`.",
+    ),
     field("target.attitude", Kind::Quaternion, "", "Target attitude at t = 0, target body to LVLH, `[x, y, z, w]`."),
     field(
         "target.angular_velocity",

@@ -6,6 +6,7 @@
 mod bodies;
 mod check;
 mod choices;
+mod environment;
 mod error;
 mod fields;
 mod reference;
@@ -16,10 +17,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::core::control::OperationMode;
-use crate::core::orbit::RelativeGravity;
 
 pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
 pub use choices::{ArmTaskKind, TargetDynamics};
+pub use environment::{DragSpec, EnvironmentSpec, SrpSpec};
 pub use error::ScenarioError;
 pub use fields::{Field, Kind, Limit, FIELDS, MAX_GRASP_STEP_TIMES_RATE, MAX_STEP_TIMES_RATE};
 pub use reference::scenario_reference_markdown;
@@ -112,26 +113,6 @@ impl Default for OrbitSpec {
             nu: 0.0,
             epoch: crate::mcap_log::epoch::DEFAULT_EPOCH.to_owned(),
         }
-    }
-}
-
-/// `[environment]`; `enabled = false` simulates in free space (inertial frame, no orbit).
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct EnvironmentSpec {
-    /// Orbit and environment on (default) or free space.
-    pub enabled: bool,
-    /// `"nonlinear"`, `"linear"` or `"off"`.
-    pub relative_gravity: RelativeGravity,
-    /// Gravity-gradient torques.
-    pub gravity_gradient: bool,
-    /// J2 difference (and J2 on the target).
-    pub j2: bool,
-}
-
-impl Default for EnvironmentSpec {
-    fn default() -> Self {
-        Self { enabled: true, relative_gravity: RelativeGravity::Nonlinear, gravity_gradient: true, j2: false }
     }
 }
 

@@ -7,14 +7,16 @@ use toml::Value;
 
 use super::check::{names_text, range_text};
 use super::fields::{Field, Kind, FIELDS, MAX_STEP_TIMES_RATE};
-use super::{Scenario, MAX_SCENARIO_BYTES};
+use super::{DragSpec, Scenario, SrpSpec, MAX_SCENARIO_BYTES};
 use crate::mission::MAX_GRASP_STEP_TIMES_RATE;
 
 /// The default value of `key` in the built-in scenario, as TOML text.
 fn default_text(defaults: &Value, field: &Field) -> String {
     let found = field.key.split('.').try_fold(defaults, |v, part| v.get(part));
     match (found, field.absent) {
-        (_, Some(meaning)) => format!("absent: {meaning}"),
+        // A key of a section that is absent by default (`[environment.drag]`).
+        (Some(v), Some(meaning)) => format!("`{v}` {meaning}"),
+        (None, Some(meaning)) => format!("absent: {meaning}"),
         (Some(v), None) => format!("`{v}`"),
         (None, None) => "required".to_owned(),
     }
@@ -40,7 +42,11 @@ fn kind_text(field: &Field) -> String {
 /// The Markdown of `docs/scenario.md`: every key with its type, range, unit, default and
 /// meaning, then the rules that involve several keys.
 pub fn scenario_reference_markdown() -> String {
-    let defaults = Value::try_from(Scenario::default()).unwrap_or(Value::Table(Default::default()));
+    // The defaults, with those of the sections that are absent by default.
+    let mut scenario = Scenario::default();
+    scenario.environment.drag = Some(DragSpec::default());
+    scenario.environment.srp = Some(SrpSpec::default());
+    let defaults = Value::try_from(scenario).unwrap_or(Value::Table(Default::default()));
     let mut out = String::new();
     out.push_str(
         "# Scenario files\n\n\

@@ -242,12 +242,16 @@ class Environment:
         drag: Optional[Dict[str, Any]] = None,
         srp: Optional[Dict[str, Any]] = None,
     ) -> "Environment":
-        """relative_gravity: "nonlinear" (exact), "linear" (Clohessy-Wiltshire) or None/"off".
+        """The description of a scenario's [environment] (docs/scenario.md), with its defaults
+        and checks. relative_gravity: "nonlinear" (exact), "linear" (Clohessy-Wiltshire) or
+        "off" (None is a deprecated "off").
 
-        drag keys: cd, area (m^2), center_of_pressure (base, m), target_ballistic_coefficient
-        (m^2/kg), rho0 (kg/m^3), h0 (m), scale_height (m). srp keys: cr, area,
-        center_of_pressure, sun_direction (ECI), sun_distance (m), target_area_to_mass (m^2/kg).
-        Unknown keys raise ValueError. J2, target drag or target SRP propagate the target
+        drag keys ([environment.drag]): cd, area_m2, center_of_pressure_b_m,
+        target_ballistic_coefficient_m2_per_kg, rho0_kg_per_m3, h0_m, scale_height_m. srp keys
+        ([environment.srp]): cr, area_m2, center_of_pressure_b_m, sun_direction_eci,
+        sun_distance_m, target_area_to_mass_m2_per_kg. The names without units (area, rho0, ...)
+        are deprecated aliases. Unknown keys and values out of range raise ValueError naming
+        the key. J2, target drag or target SRP propagate the target
         numerically (its LVLH frame then also turns about x)."""
     def target_state(self, t: float) -> Dict[str, Any]:
         """Target state and LVLH rates at t (as Orbit.state, plus acceleration_eci)."""
@@ -256,7 +260,7 @@ class Environment:
     @property
     def orbit(self) -> Orbit: ...
     @property
-    def relative_gravity(self) -> Optional[Literal["linear", "nonlinear"]]: ...
+    def relative_gravity(self) -> Literal["linear", "nonlinear", "off"]: ...
     @property
     def gravity_gradient(self) -> bool: ...
 
