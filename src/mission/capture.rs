@@ -16,7 +16,7 @@ use crate::core::{
     },
     Data, Error, Model, MAX_NQ, MAX_NV,
 };
-use crate::sim::Simulator;
+use crate::sim::{Clock, Simulator};
 
 /// The servicer's control law `(t, q, v, tau)` during the compliant grasp.
 pub(super) type ServicerLaw<'a> = dyn FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), Error> + 'a;
@@ -470,12 +470,12 @@ impl Capture {
         matches!(self.phase, Phase::Compliant { .. })
     }
 
-    /// Steps the free target over the step the servicer just took from `t` (s).
-    pub(super) fn step_free(&mut self, t: f64, dt: f64) -> Result<(), Error> {
+    /// Steps the free target over the step the servicer just took from `clock`.
+    pub(super) fn step_free(&mut self, clock: Clock) -> Result<(), Error> {
         if self.phase.is_free() {
-            self.state = self.body.step(&mut self.data_t, t, dt, &self.state)?;
+            self.state = self.body.step(&mut self.data_t, clock.t(), clock.dt(), &self.state)?;
         }
-        self.body.advance_environment(t + dt);
+        self.body.advance_environment(clock.next().t());
         Ok(())
     }
 
@@ -501,7 +501,7 @@ impl Capture {
         let Phase::Compliant { grasp, mut engaged, since_step } = self.phase else {
             return Ok(false);
         };
-        let (t, dt) = (sim.t(), sim.dt());
+        let (clock, t, dt) = (sim.clock(), sim.t(), sim.dt());
         let step_error = |source| MissionError::Step { t_s: t, source };
         let (nq, nv) = (sim.model().nq(), sim.model().nv());
         // The joint state on the stack: no allocation per step.
@@ -566,9 +566,9 @@ impl Capture {
         }
         let (q, v) = (&q[..nq], &v[..nv]);
         self.state = target;
-        self.body.advance_environment(t + dt);
+        self.body.advance_environment(clock.next().t());
         if slipped {
-            sim.reset(q, v, t + dt).map_err(step_error)?;
+            sim.restore(q, v, clock.next()).map_err(step_error)?;
             self.phase = Phase::Slipped { engaged };
             return Ok(false);
         }
@@ -579,13 +579,13 @@ impl Capture {
                 .map_err(step_error)?;
             let mut rigid = Simulator::new(stack.model, environment.copied(), dt).map_err(step_error)?;
             rigid.set_integrator(sim.integrator());
-            rigid.reset(q, &stack.v[..nv], t + dt).map_err(step_error)?;
+            rigid.restore(q, &stack.v[..nv], clock.next()).map_err(step_error)?;
             *sim = rigid;
             let since_step = self.step + 1;
             self.phase = Phase::Rigid { target_frame: stack.target_frame, engaged, since_step, detumbled_step: None };
             return Ok(true);
         }
-        sim.reset(q, v, t + dt).map_err(step_error)?;
+        sim.restore(q, v, clock.next()).map_err(step_error)?;
         self.phase = Phase::Compliant { grasp, engaged, since_step };
         Ok(false)
     }

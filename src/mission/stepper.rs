@@ -111,6 +111,20 @@ struct Evaluation {
     grasp_point_t: Vector3<f64>,
     arm_reaction_b: [f64; 6],
     grasp_wrench: Option<GraspWrench>,
+    /// The law's output at the step's state (no hook): the first RK4 stage at the same
+    /// `(t, q, v)` takes it instead of evaluating the law again, with the same result.
+    first_stage: Option<FirstStage>,
+}
+
+/// The law's output at the step's `(t, q, v)`, for the step's first RK4 stage.
+#[derive(Clone, Copy)]
+struct FirstStage {
+    /// The command (before any hook).
+    tau: [f64; MAX_NV],
+    /// Whether `forces` holds the environment's action at that state.
+    shared: bool,
+    /// The environment's action the law evaluated.
+    forces: StageForces,
 }
 
 /// A scenario being flown: the simulator state, the mode in force, and the metrics so far.
@@ -276,8 +290,8 @@ impl MissionRun {
         if self.stop.is_some() || self.evaluation.is_some() {
             return Err(MissionError::StateBetweenSteps);
         }
-        let t = self.sim.t();
-        Ok(self.sim.reset(q, v, t)?)
+        let clock = self.sim.clock();
+        Ok(self.sim.restore(q, v, clock)?)
     }
 
     /// Evaluates the controller at the current state, records the step in the metrics and
@@ -289,7 +303,7 @@ impl MissionRun {
         let mission = &self.mission;
         let model = self.stack.as_deref().unwrap_or(mission.model());
         let dt = mission.scenario.simulation.dt;
-        let t = self.step as f64 * dt;
+        let t = self.sim.t();
         let (q, v) = (self.sim.q(), self.sim.v());
         let now = mission.mode_at(t, self.mode_override);
         if now != self.mode {
@@ -332,6 +346,8 @@ impl MissionRun {
         let data = &mut self.data;
         let mut forces = StageForces::default();
         let (mut out, shared) = law.compute(model, data, provider, t, q, v, zero, &mut forces)?;
+        // Without a hook the law is a function of (t, q, v): the step's first RK4 stage reuses it.
+        let first_stage = hook.is_none().then_some(FirstStage { tau: out.tau, shared, forces });
         let hooked = hook.is_some();
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
@@ -407,6 +423,7 @@ impl MissionRun {
             grasp_point_t,
             arm_reaction_b,
             grasp_wrench: grasp_now,
+            first_stage,
         });
         Ok(StepSample {
             t,
@@ -451,14 +468,22 @@ impl MissionRun {
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let control_data = &mut self.control_data;
-        let t = self.sim.t();
+        let (clock, t) = (self.sim.clock(), self.sim.t());
         // The state before the step, on the stack (no allocation per step).
         let (mut q0_buf, mut v0_buf) = ([0.0; MAX_NQ], [0.0; MAX_NV]);
         let (q0, v0) = (&mut q0_buf[..model.nq()], &mut v0_buf[..model.nv()]);
         q0.copy_from_slice(self.sim.q());
         v0.copy_from_slice(self.sim.v());
+        // The first stage at the evaluated state takes the evaluation (none with a hook).
+        let (t0, mut first_stage) = (t, e.first_stage.filter(|_| hook.is_none()));
+        let (q_step, v_step) = (&*q0, &*v0);
         // The law hands each stage the environment's action it evaluated (docs/performance.md).
         let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| {
+            if let Some(s) = first_stage.take().filter(|_| t == t0 && q == q_step && v == v_step) {
+                tau.copy_from_slice(&s.tau[..tau.len()]);
+                *forces = s.forces;
+                return Ok(s.shared);
+            }
             let (out, shared) = e.law.compute(model, control_data, provider, t, q, v, zero, forces)?;
             tau.copy_from_slice(&out.tau[..tau.len()]);
             match hook.as_mut() {
@@ -484,12 +509,12 @@ impl MissionRun {
             self.q_hold = Some(self.sim.q().to_vec());
         }
         if let Some(c) = self.capture.as_mut().filter(|_| !compliant) {
-            c.step_free(t, self.sim.dt()).map_err(|source| MissionError::Step { t_s: t, source })?;
+            c.step_free(clock).map_err(|source| MissionError::Step { t_s: t, source })?;
         }
         let finite = self.sim.q().iter().chain(self.sim.v()).all(|x| x.is_finite());
         if let Some(cause) = divergence(self.sim.q(), self.sim.v()).filter(|_| finite) {
             let t_s = self.sim.t();
-            self.sim.reset(q0, v0, t)?;
+            self.sim.restore(q0, v0, clock)?;
             return Err(MissionError::Diverged { t_s, cause });
         }
         if let Some(env) = self.environment.as_mut() {
@@ -497,7 +522,7 @@ impl MissionRun {
         }
         if !finite {
             self.stop = Some(Stop::NonFinite);
-            return Ok(self.sim.reset(q0, v0, t)?);
+            return Ok(self.sim.restore(q0, v0, clock)?);
         }
         self.step += 1;
         Ok(())

@@ -1,6 +1,10 @@
 //! The simulator: a robot, an optional orbital environment, a clock and the RK4 integrator of
 //! cfsr-core, with recording and stop conditions (docs/model.md#integrators).
 
+mod clock;
+
+pub use clock::Clock;
+
 use crate::core::{
     config::check_vector,
     dynamics::{kinetic_energy, momentum},
@@ -89,11 +93,10 @@ pub struct Simulator {
     model: Model,
     data: Box<Data>,
     environment: Option<Environment>,
-    dt: f64,
+    clock: Clock,
     integrator: Integrator,
     /// Last adaptive sub-step (s), the first guess of the next one.
     adaptive_step: f64,
-    t: f64,
     q: Vec<f64>,
     v: Vec<f64>,
     q_next: Vec<f64>,
@@ -115,10 +118,9 @@ impl Simulator {
         Ok(Self {
             data: Box::new(Data::new()),
             environment,
-            dt,
+            clock: Clock::new(0.0, dt),
             integrator: Integrator::Rk4,
             adaptive_step: dt,
-            t: 0.0,
             q_next: q.clone(),
             v_next: v.clone(),
             q,
@@ -128,14 +130,21 @@ impl Simulator {
         })
     }
 
-    /// Sets the state (validated) and the time.
+    /// Sets the state (validated) and the time: step 0 of the clock is `t`.
     pub fn reset(&mut self, q: &[f64], v: &[f64], t: f64) -> Result<(), Error> {
+        check_vector("t", &[t], 1)?;
+        self.restore(q, v, Clock::new(t, self.clock.dt()))
+    }
+
+    /// Sets the state (validated) and the clock (its step becomes the simulator's `dt`): e.g.
+    /// a state the caller integrated over this step, with `self.clock().next()`, or the state
+    /// and clock of another simulator.
+    pub fn restore(&mut self, q: &[f64], v: &[f64], clock: Clock) -> Result<(), Error> {
         crate::core::config::base_placement(&self.model, q)?;
         check_vector("v", v, self.model.nv())?;
-        check_vector("t", &[t], 1)?;
         self.q.copy_from_slice(q);
         self.v.copy_from_slice(v);
-        self.t = t;
+        self.clock = clock;
         Ok(())
     }
 
@@ -168,8 +177,8 @@ impl Simulator {
                 &self.model,
                 &mut self.data,
                 env,
-                self.t,
-                self.t + self.dt,
+                self.clock.t(),
+                self.clock.next().t(),
                 &mut self.q_next,
                 &mut self.v_next,
                 |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
@@ -187,8 +196,8 @@ impl Simulator {
             &self.model,
             &mut self.data,
             env,
-            self.t,
-            self.dt,
+            self.clock.t(),
+            self.clock.dt(),
             &self.q,
             &self.v,
             |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| control(t, q, v, tau, forces),
@@ -203,9 +212,9 @@ impl Simulator {
     fn commit_step(&mut self) {
         std::mem::swap(&mut self.q, &mut self.q_next);
         std::mem::swap(&mut self.v, &mut self.v_next);
-        self.t += self.dt;
+        self.clock = self.clock.next();
         if let Some(env) = &mut self.environment {
-            env.advance_target(self.t);
+            env.advance_target(self.clock.t());
         }
     }
 
@@ -217,7 +226,7 @@ impl Simulator {
         control: &mut Control<'_>,
         record_every: usize,
     ) -> Result<(Recording, Stop), Error> {
-        let steps = (duration / self.dt).round() as usize;
+        let steps = (duration / self.clock.dt()).round() as usize;
         let every = record_every.max(1);
         let mut rec = Recording::default();
         self.record(&mut rec, control)?;
@@ -240,18 +249,19 @@ impl Simulator {
 
     fn record(&mut self, rec: &mut Recording, control: &mut Control<'_>) -> Result<(), Error> {
         let mut tau = vec![0.0; self.model.nv()];
-        control(self.t, &self.q, &self.v, &mut tau)?;
+        let t = self.clock.t();
+        control(t, &self.q, &self.v, &mut tau)?;
         rec.tau.push(tau);
         if let Some(env) = &self.environment {
             let base = crate::core::config::base_placement(&self.model, &self.q)?;
             let p_dot = base.rotation * nalgebra::Vector3::new(self.v[0], self.v[1], self.v[2]);
-            let target = env.target_state(self.t);
+            let target = env.target_state(t);
             let (r, v) = target.to_inertial(&base.translation, &p_dot);
             rec.base_position_eci.push(r.into());
             rec.base_velocity_eci.push(v.into());
             rec.target_position_eci.push(target.position_eci.into());
             forward_kinematics(&self.model, &mut self.data, &self.q)?;
-            let d = env.disturbances(&self.model, &self.data, self.t, &self.v)?;
+            let d = env.disturbances(&self.model, &self.data, t, &self.v)?;
             rec.disturbances.push(core::array::from_fn(|k| {
                 let (f, m) = (d.force_t[k], d.torque_about_com_t[k]);
                 [f.x, f.y, f.z, m.x, m.y, m.z]
@@ -263,7 +273,7 @@ impl Simulator {
         let com = center_of_mass(&self.model, &mut self.data, &self.q)?;
         let h = momentum(&self.model, &mut self.data, &self.q, &self.v)?;
         let e = kinetic_energy(&self.model, &mut self.data, &self.q, &self.v)?;
-        rec.t.push(self.t);
+        rec.t.push(t);
         rec.q.push(self.q.clone());
         rec.v.push(self.v.clone());
         rec.com.push(com.into());
@@ -272,9 +282,13 @@ impl Simulator {
         Ok(())
     }
 
-    /// Current time (s).
+    /// Current time (s): `t0 + k · dt` at step `k` since the last reset ([`Clock`]).
     pub fn t(&self) -> f64 {
-        self.t
+        self.clock.t()
+    }
+    /// The clock.
+    pub fn clock(&self) -> Clock {
+        self.clock
     }
     /// Current configuration.
     pub fn q(&self) -> &[f64] {
@@ -286,7 +300,7 @@ impl Simulator {
     }
     /// Step size (s).
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.clock.dt()
     }
     /// The simulated robot.
     pub fn model(&self) -> &Model {
