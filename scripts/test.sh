@@ -3,7 +3,56 @@
 # suite. Idempotent; safe to rerun.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-step() { printf '\n== %s  (%s)\n' "$*" "$(date -u +%H:%M:%S)"; }
+# `--quick`: the development tier (format, lint, the core's and the scenario, mission and capture
+# tests, the docs check; a few minutes once built), on a machine the full command set up.
+QUICK=0
+case "${1:-}" in
+    --quick) QUICK=1 ;;
+    "") ;;
+    *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
+esac
+
+# Every step's name and start time; at exit a table of their durations and the outcome.
+STEP_NAMES=()
+STEP_STARTS=()
+step() {
+    STEP_NAMES+=("$*")
+    STEP_STARTS+=("$(date +%s)")
+    printf '\n== %s  (%s)\n' "$*" "$(date -u +%H:%M:%S)"
+}
+timings() {
+    local status=$? end n k
+    end=$(date +%s)
+    n=${#STEP_NAMES[@]}
+    [ "$n" -gt 0 ] || return 0
+    printf '\n| step | s |\n|---|---:|\n'
+    for ((k = 0; k < n; k++)); do
+        local next=$end
+        if [ $((k + 1)) -lt "$n" ]; then next=${STEP_STARTS[$((k + 1))]}; fi
+        local name=${STEP_NAMES[$k]%% (*}
+        printf '| %s | %d |\n' "${name:0:72}" $((next - STEP_STARTS[k]))
+    done
+    printf '| total | %d |\n' $((end - STEP_STARTS[0]))
+    if [ "$status" -ne 0 ]; then
+        printf '\nfailed in step: %s\n' "${STEP_NAMES[$((n - 1))]}"
+    fi
+}
+trap timings EXIT
+
+if [ "$QUICK" = 1 ]; then
+    [ -x .venv/bin/python ] || { echo "scripts/test.sh --quick needs the setup of a full run (.venv)" >&2; exit 2; }
+    step "quick: module structure, format and lint"
+    .venv/bin/python tests/repo/check_module_cycles.py
+    cargo fmt --all -- --check
+    cargo clippy --workspace --all-targets --locked -- -D warnings
+    step "quick: cfsr-core tests, scenario validation, missions, capture"
+    cargo test -p cfsr-core --locked
+    cargo test --locked --test validation --test mission --test capture
+    step "quick: docs links and anchors"
+    .venv/bin/python tests/docs/check_docs.py
+    printf '\nquick tier passed (the full command: scripts/test.sh)\n'
+    exit 0
+fi
 
 step "toolchain: rustup components and targets"
 rustup component add rustfmt clippy >/dev/null
