@@ -1,5 +1,5 @@
 //! Parsing of the snake-case names of enums (the core's and the scenario's): one spelling per
-//! variant, one parser per enum ([`named_variants!`]: `FromStr` and, with the `serde` feature,
+//! variant, one parser per enum ([`crate::named_variants!`]: `FromStr` and, with the `serde` feature,
 //! serde as the name), and an error that lists the accepted names.
 
 use core::fmt;
@@ -59,7 +59,7 @@ macro_rules! named_variants {
     };
 }
 
-/// The serde half of [`named_variants!`] (with the `serde` feature).
+/// The serde half of [`crate::named_variants!`] (with the `serde` feature).
 #[cfg(feature = "serde")]
 #[doc(hidden)]
 #[macro_export]
@@ -78,7 +78,7 @@ macro_rules! __named_serde {
     };
 }
 
-/// The serde half of [`named_variants!`] (nothing without the `serde` feature).
+/// The serde half of [`crate::named_variants!`] (nothing without the `serde` feature).
 #[cfg(not(feature = "serde"))]
 #[doc(hidden)]
 #[macro_export]
@@ -90,7 +90,7 @@ macro_rules! __named_serde {
 #[doc(hidden)]
 pub use serde;
 
-/// Deserializes a name by the type's `FromStr` ([`named_variants!`]); the error lists the names.
+/// Deserializes a name by the type's `FromStr` ([`crate::named_variants!`]); the error lists the names.
 #[cfg(feature = "serde")]
 #[doc(hidden)]
 pub struct NameVisitor<T>(core::marker::PhantomData<T>);
