@@ -21,11 +21,15 @@ fn default_scenario_captures_the_grasp_point_within_one_centimetre() {
     assert!((s.base_displacement_m - 5.1).abs() < 0.3, "{}", s.base_displacement_m);
     assert!(s.max_base_position_error_m < 0.2 && s.max_base_attitude_error_rad < 0.05);
     assert!(s.max_base_force_n <= 20.0 + 1e-9 && s.max_base_torque_nm <= 5.0 + 1e-9);
-    // Δv = ∫|F| dt / m and the rocket equation, recomputed from the reported impulse.
-    let mass = 550.0;
+    // Δv = ∫|F| dt / m and the propellant I / (Isp g0), recomputed from the reported impulse;
+    // the rocket equation of that Δv is below it by the fraction Δv / (2 Isp g0) to first order.
+    let (mass, c) = (550.0, 220.0 * 9.80665);
     assert!((s.base_delta_v_mps - s.base_force_impulse_ns / mass).abs() < 1e-12);
-    let propellant = mass * (1.0 - (-s.base_delta_v_mps / (220.0 * 9.80665)).exp());
-    assert!((s.propellant_kg - propellant).abs() < 1e-12 && s.propellant_kg > 0.0);
+    let propellant = s.base_force_impulse_ns / c;
+    assert!((s.propellant_kg - propellant).abs() <= 1e-15 * propellant && s.propellant_kg > 0.0);
+    let rocket = mass * (1.0 - (-s.base_delta_v_mps / c).exp());
+    let gap = (propellant - rocket) / propellant;
+    assert!((gap - s.base_delta_v_mps / (2.0 * c)).abs() < 1e-3 * gap, "{gap}");
     assert!(s.max_arm_reaction_force_n > 0.0 && s.max_joint_torque_nm > 0.0);
 }
 

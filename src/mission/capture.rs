@@ -155,8 +155,6 @@ pub(super) struct Capture {
     isp: f64,
     /// Load limit of the arm on the base once the grasp engaged.
     load_limit: LoadLimit,
-    /// Mass of the servicer that the run's total propellant is computed for (kg).
-    servicer_mass_kg: f64,
     /// `∫|F_b| dt` of the approach, capture and detumble phases (N s), from the same per-step
     /// increments as the run's `base_force_impulse_ns`.
     impulse_ns: [f64; 3],
@@ -244,7 +242,6 @@ impl Capture {
                 force_n: c.load_limit_force.unwrap_or(f64::INFINITY),
                 torque_nm: c.load_limit_torque.unwrap_or(f64::INFINITY),
             },
-            servicer_mass_kg: super::propellant::total_mass_kg(mission.model()),
             impulse_ns: [0.0; 3],
             step: 0,
             data_t: Box::new(Data::new()),
@@ -333,14 +330,10 @@ impl Capture {
             c.peak_grasp_force_n = e.peak_force_n;
             c.peak_grasp_torque_nm = e.peak_torque_nm;
         }
-        // The propellant used by the end of each phase, by the rocket equation of the run's
-        // total: the phases are its increments and add up to it (`Summary::set_capture`).
-        let [a, b, d] = self.impulse_ns;
-        let used = |impulse: f64| super::propellant::propellant_kg(self.servicer_mass_kg, self.isp, impulse);
-        let (by_approach, by_capture) = (used(a), used(a + b));
-        c.propellant_approach_kg = by_approach;
-        c.propellant_capture_kg = by_capture - by_approach;
-        c.propellant_detumble_kg = used(a + b + d) - by_capture;
+        // Each phase's propellant from its impulse, by the one formula: they add up to the
+        // run's total (`Summary::set_capture`).
+        let used = |impulse: f64| crate::core::actuation::propellant_kg(impulse, self.isp);
+        [c.propellant_approach_kg, c.propellant_capture_kg, c.propellant_detumble_kg] = self.impulse_ns.map(used);
         c
     }
 

@@ -5,8 +5,9 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use super::capture::CaptureSummary;
-use super::propellant::{propellant_kg, total_mass_kg};
+use super::propellant::total_mass_kg;
 use super::Scenario;
+use crate::core::actuation::propellant_kg;
 use crate::core::{
     control::{BaseReference, ControlOutput},
     Model,
@@ -65,7 +66,7 @@ pub struct Summary {
 
 impl Summary {
     /// Puts a capture's metrics into the summary, whose total propellant is then the sum of
-    /// the three phases (equal to the rocket equation of the total impulse to rounding).
+    /// the three phases (equal to the total impulse's propellant to rounding).
     pub(super) fn set_capture(&mut self, capture: CaptureSummary) {
         self.propellant_kg =
             capture.propellant_approach_kg + capture.propellant_capture_kg + capture.propellant_detumble_kg;
@@ -230,7 +231,7 @@ impl Metrics {
         m.mode = self.mode.clone();
         m.stop = stop.name().into();
         m.base_delta_v_mps = m.base_force_impulse_ns / self.mass;
-        m.propellant_kg = propellant_kg(self.mass, self.isp, m.base_force_impulse_ns);
+        m.propellant_kg = propellant_kg(m.base_force_impulse_ns, self.isp);
         m.saturated_fraction = if self.steps == 0 { 0.0 } else { self.saturated_steps as f64 / self.steps as f64 };
         (self.summary, self.series)
     }

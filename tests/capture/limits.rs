@@ -49,10 +49,9 @@ fn assert_consistent(s: &Scenario, summary: &Summary, c: &CaptureSummary) {
     }
     let phases = c.propellant_approach_kg + c.propellant_capture_kg + c.propellant_detumble_kg;
     assert_eq!(phases, summary.propellant_kg, "{c:?}");
-    // ... and the total is the rocket equation of the total impulse.
-    let mass = 550.0;
-    let rocket = mass * (1.0 - (-summary.base_delta_v_mps / (s.propulsion.isp * 9.80665)).exp());
-    assert!((summary.propellant_kg - rocket).abs() <= 1e-15 * rocket, "{} vs {rocket}", summary.propellant_kg);
+    // ... and the total is the total impulse at the specific impulse, I / (Isp g0).
+    let burnt = summary.base_force_impulse_ns / (s.propulsion.isp * 9.80665);
+    assert!((summary.propellant_kg - burnt).abs() <= 1e-14 * burnt, "{} vs {burnt}", summary.propellant_kg);
     assert!([c.propellant_approach_kg, c.propellant_capture_kg, c.propellant_detumble_kg].iter().all(|p| *p >= 0.0));
 }
 

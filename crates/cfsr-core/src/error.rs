@@ -62,6 +62,12 @@ pub enum Error {
     /// A model blob (docs/onboard.md#model-blob) is truncated, corrupted or malformed at byte
     /// `offset`; `what` says how.
     InvalidBlob { offset: usize, what: &'static str },
+    /// Thruster `index` of a layout has an out-of-range `key` (docs/actuators.md#thrusters):
+    /// `reason` says what the key must be.
+    InvalidThruster { index: usize, key: &'static str, reason: &'static str },
+    /// The thruster layout cannot produce a commanded wrench axis in both signs
+    /// (`axis`: 0..3 force x, y, z; 3..6 moment x, y, z, base axes).
+    UnreachableAxis { axis: usize },
 }
 
 /// Why a rotational inertia was rejected (validation on load, docs/model.md#robot-description).
@@ -135,6 +141,17 @@ impl fmt::Display for Error {
             Error::InvalidEnvironment { what, index } => {
                 write!(f, "{what}: parameter {index} is out of range (negative, or zero where it must be positive)")
             }
+            Error::InvalidThruster { index, key, reason } => {
+                write!(f, "thruster {index}: `{key}` must be {reason}")
+            }
+            Error::UnreachableAxis { axis } => write!(
+                f,
+                "the thruster layout cannot produce the base {} in both signs",
+                ["force x", "force y", "force z", "moment x", "moment y", "moment z"]
+                    .get(*axis)
+                    .copied()
+                    .unwrap_or("axis")
+            ),
             Error::InvalidIntegrationSettings => f.write_str(
                 "integration settings out of range: need t1 > t0, h0 > 0 and non-negative, non-zero tolerances",
             ),

@@ -20,6 +20,7 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod actuation;
 pub mod config;
 pub mod control;
 mod data;

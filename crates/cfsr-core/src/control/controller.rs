@@ -9,6 +9,7 @@ use super::{
     min_jerk, BaseReference, BaseTrajectory, JointTrajectory, Pose, TumblingTarget,
 };
 use crate::{
+    actuation::clamp_norm,
     config::{base_rotation, check_vector},
     dynamics::{hybrid_dynamics_from_joint_placements, ExternalForces, RootMotion},
     integrate::{ForceProvider, StageForces},
@@ -407,8 +408,8 @@ impl Controller {
         if self.base_reference(t).is_none() {
             out.tau[..6].fill(0.0);
         }
-        out.saturated |= saturate(&mut out.tau[..3], self.limits.base_force);
-        out.saturated |= saturate(&mut out.tau[3..6], self.limits.base_torque);
+        out.saturated |= clamp_norm(&mut out.tau[..3], self.limits.base_force);
+        out.saturated |= clamp_norm(&mut out.tau[3..6], self.limits.base_torque);
         for (k, joint) in model.joints().iter().enumerate() {
             let cap = self.limits.joint_torque.min(joint.limits.effort);
             if out.tau[6 + k].abs() > cap {
@@ -429,14 +430,4 @@ pub fn joint_angle(model: &Model, q: &[f64], k: usize) -> f64 {
         (Some(JointKind::Continuous), _, _) | (None, _, _) | (_, None, _) => f64::NAN,
         (Some(_), Some(&x), _) => x,
     }
-}
-
-/// Scales a 3-vector down to magnitude `max`; true if it did.
-fn saturate(x: &mut [f64], max: f64) -> bool {
-    let norm = crate::math::sqrt(x.iter().map(|a| a * a).sum::<f64>());
-    if norm > max {
-        x.iter_mut().for_each(|a| *a *= max / norm);
-        return true;
-    }
-    false
 }

@@ -4,6 +4,7 @@
 
 use super::{joint_angle, ControlOutput, Limits, Pd};
 use crate::{
+    actuation::clamp_norm,
     config::check_vector,
     dynamics::{arm_reaction_on_base, hybrid_dynamics, ExternalForces, RootMotion},
     integrate::ForceProvider,
@@ -204,7 +205,7 @@ fn limited_command(
         for (first, max) in [(0, limits.base_force), (3, limits.base_torque)] {
             if prescribed[first] {
                 let mut w = [data.tau[first], data.tau[first + 1], data.tau[first + 2]];
-                if scale_to(&mut w, max) {
+                if clamp_norm(&mut w, max) {
                     tau[first..first + 3].copy_from_slice(&w);
                     prescribed[first..first + 3].fill(false);
                     limited = true;
@@ -251,14 +252,4 @@ fn largest_scale(r0: &[f64], r1: &[f64], max: f64) -> f64 {
     // dd s² + 2 rd s − slack = 0, the positive root (dd > 0 here).
     let s = (-rd + crate::math::sqrt(rd * rd + dd * slack)) / dd;
     s.clamp(0.0, 1.0)
-}
-
-/// Scales a 3-vector down to magnitude `max`; true if it did.
-fn scale_to(x: &mut [f64], max: f64) -> bool {
-    let norm = crate::math::sqrt(x.iter().map(|a| a * a).sum::<f64>());
-    if norm > max {
-        x.iter_mut().for_each(|a| *a *= max / norm);
-        return true;
-    }
-    false
 }
