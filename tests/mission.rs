@@ -283,3 +283,64 @@ fn a_step_past_a_physical_bound_stops_the_run_naming_the_time_and_the_cause() {
     assert!(matches!(err, MissionError::Diverged { cause: Divergence::JointRate { joint: 2, .. }, .. }), "{err:?}");
     assert!(std::error::Error::source(&err).is_none());
 }
+
+/// The 12-thruster example (docs/actuators.md#missions).
+fn thruster_scenario() -> Scenario {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/scenarios/thrusters.toml");
+    Scenario::from_file(std::path::Path::new(path)).unwrap()
+}
+
+#[test]
+fn the_default_task_flies_on_twelve_thrusters_and_free_floating_fires_none() {
+    let scenario = thruster_scenario();
+    let s = fly(&scenario, None);
+    assert!(s.final_ee_error_m < 0.01 && s.max_ee_error_after_reach_m < 0.01, "{s:?}");
+    assert!(s.thruster_firings > 0);
+    // Each step's net force is at most the sum of its firings' thrusts (all at one Isp), so
+    // the thrusters burn at least the propellant of the net force impulse, and a fraction more
+    // for the moments the pairs make.
+    let net = s.base_force_impulse_ns / (220.0 * 9.80665);
+    assert!(s.propellant_kg >= net && s.propellant_kg < 3.0 * net, "{} vs {net}", s.propellant_kg);
+    // Each thruster pushes at most 10 N for the whole step: no more than two per axis and sign.
+    assert!(s.max_base_force_n <= 2.0 * 10.0 * 3f64.sqrt() + 1e-9, "{}", s.max_base_force_n);
+    let free = fly(&scenario, Some(OperationMode::FreeFloating));
+    assert_eq!((free.thruster_firings, free.propellant_kg, free.max_base_force_n), (0, 0.0, 0.0));
+}
+
+#[test]
+fn thruster_errors_name_the_key() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/scenarios/thrusters.toml")).unwrap();
+    let cases = [
+        (
+            text.replacen("direction = [1.0, 0.0, 0.0]", "direction = [1.0, 1.0, 0.0]", 1),
+            "actuators.thruster[0].direction",
+        ),
+        (
+            text.replacen("direction = [1.0, 0.0, 0.0]", "direction = [0.0, 0.0, 0.0]", 1),
+            "actuators.thruster[0].direction",
+        ),
+        (text.replacen("min_on_time = 0.01", "min_on_time = 0.5", 1), "actuators.thruster[0].min_on_time"),
+        (text.replacen("max_thrust = 10.0", "max_thrust = -1.0", 1), "actuators.thruster[0].max_thrust"),
+        (text.replacen("max_thrust = 10.0\n", "", 1), "actuators.thruster[0].max_thrust"),
+        (text.replacen("isp = 220.0", "isp = 0.0", 1), "actuators.thruster[0].isp"),
+        (text.replacen("model = \"thrusters\"", "model = \"ideal\"", 1), "actuators.model"),
+        (text.replacen("model = \"thrusters\"", "model = \"jets\"", 1), "actuators.model"),
+        (text.split("[[actuators.thruster]]").next().unwrap().to_owned(), "actuators.thruster"),
+        // Only the +x, −x and y thrusters: no z force, no moment about x or y.
+        (
+            text.split("[[actuators.thruster]]").take(9).collect::<Vec<_>>().join("[[actuators.thruster]]"),
+            "actuators.thruster",
+        ),
+    ];
+    for (toml, key) in cases {
+        let e = Scenario::from_toml(&toml, None).and_then(|s| {
+            Mission::new(&s).map(|_| s).map_err(|e| match e {
+                MissionError::Scenario(s) => s,
+                other => panic!("{key}: {other}"),
+            })
+        });
+        let e = e.expect_err(key);
+        assert_eq!(e.key(), Some(key), "{e}");
+    }
+}

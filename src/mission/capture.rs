@@ -152,12 +152,11 @@ pub(super) struct Capture {
     substeps: u64,
     detumble_gain: f64,
     detumbled_rate: f64,
-    isp: f64,
     /// Load limit of the arm on the base once the grasp engaged.
     load_limit: LoadLimit,
-    /// `∫|F_b| dt` of the approach, capture and detumble phases (N s), from the same per-step
-    /// increments as the run's `base_force_impulse_ns`.
-    impulse_ns: [f64; 3],
+    /// Propellant of the approach, capture and detumble phases (kg), from the same per-step
+    /// increments as the run's `propellant_kg`.
+    propellant_kg: [f64; 3],
     /// Index of the last recorded step.
     step: usize,
     data_t: Box<Data>,
@@ -237,12 +236,11 @@ impl Capture {
             substeps,
             detumble_gain: c.detumble_gain,
             detumbled_rate: c.detumbled_rate,
-            isp: s.propulsion.isp,
             load_limit: LoadLimit {
                 force_n: c.load_limit_force.unwrap_or(f64::INFINITY),
                 torque_nm: c.load_limit_torque.unwrap_or(f64::INFINITY),
             },
-            impulse_ns: [0.0; 3],
+            propellant_kg: [0.0; 3],
             step: 0,
             data_t: Box::new(Data::new()),
             data_s: Box::new(Data::new()),
@@ -330,10 +328,8 @@ impl Capture {
             c.peak_grasp_force_n = e.peak_force_n;
             c.peak_grasp_torque_nm = e.peak_torque_nm;
         }
-        // Each phase's propellant from its impulse, by the one formula: they add up to the
-        // run's total (`Summary::set_capture`).
-        let used = |impulse: f64| crate::core::actuation::propellant_kg(impulse, self.isp);
-        [c.propellant_approach_kg, c.propellant_capture_kg, c.propellant_detumble_kg] = self.impulse_ns.map(used);
+        // Each phase's propellant: they add up to the run's total (`Summary::set_capture`).
+        [c.propellant_approach_kg, c.propellant_capture_kg, c.propellant_detumble_kg] = self.propellant_kg;
         c
     }
 
@@ -391,17 +387,17 @@ impl Capture {
         Ok(())
     }
 
-    /// Records the step at `t` (base force `force_n` held over `dt`, stack or target rate).
+    /// Records the step at `t` (the propellant `propellant_kg` it burns, stack or target rate).
     pub(super) fn record(
         &mut self,
-        (t, dt): (f64, f64),
-        force_n: f64,
+        t: f64,
+        propellant_kg: f64,
         model: &Model,
         data: &mut Data,
         (q, v): (&[f64], &[f64]),
     ) -> Result<(), Error> {
-        // The increment the run's metrics add to `base_force_impulse_ns` for this step.
-        self.impulse_ns[self.phase.propellant_phase()] += force_n * dt;
+        // The increment the run's metrics add to `propellant_kg` for this step.
+        self.propellant_kg[self.phase.propellant_phase()] += propellant_kg;
         self.step = self.step_of(t);
         let rate = self.state(model, data, q, v)?.angular_velocity_t().norm();
         self.summary.final_stack_rate_deg_s = rate.to_degrees();

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::capture::CaptureSummary;
 use super::propellant::total_mass_kg;
 use super::Scenario;
-use crate::core::actuation::propellant_kg;
+use crate::core::actuation::{propellant_kg, PulseTrain, ThrusterLayout};
 use crate::core::{
     control::{BaseReference, ControlOutput},
     Model,
@@ -31,8 +31,11 @@ pub struct Summary {
     pub max_ee_error_after_reach_m: f64,
     /// Base Δv, ∫|F_b| dt / m (m/s).
     pub base_delta_v_mps: f64,
-    /// Propellant for that Δv at the scenario's Isp, `m (1 − exp(−Δv / (Isp g0)))` (kg).
+    /// Propellant (kg): the thrusters' `Σ F t_on / (Isp g0)` with a thruster layout, else
+    /// `∫|F_b| dt / (Isp g0)` at `propulsion.isp` (docs/actuators.md#propellant).
     pub propellant_kg: f64,
+    /// Thruster firings: (thruster, step) pairs with a non-zero on-time (0 for the ideal wrench).
+    pub thruster_firings: u64,
     /// ∫|F_b| dt (N s).
     pub base_force_impulse_ns: f64,
     /// ∫|τ_b| dt (N m s).
@@ -111,6 +114,8 @@ pub struct Metrics {
     summary: Summary,
     saturated_steps: usize,
     steps: usize,
+    /// Propellant of the thrusters' firings so far (kg), with a thruster layout.
+    thruster_propellant_kg: Option<f64>,
     /// The per-step series, when kept ([`Metrics::keep_series`]).
     pub series: Option<Series>,
 }
@@ -136,6 +141,7 @@ impl Metrics {
                 max_ee_error_after_reach_m: 0.0,
                 base_delta_v_mps: 0.0,
                 propellant_kg: 0.0,
+                thruster_firings: 0,
                 base_force_impulse_ns: 0.0,
                 base_torque_impulse_nms: 0.0,
                 joint_torque_impulse_nms: 0.0,
@@ -153,6 +159,7 @@ impl Metrics {
             },
             saturated_steps: 0,
             steps: 0,
+            thruster_propellant_kg: None,
             series: None,
         }
     }
@@ -224,6 +231,13 @@ impl Metrics {
         Ok(())
     }
 
+    /// Adds the firings of a step flown on the thrusters of `layout` (its propellant and
+    /// count; the step's averaged wrench went to [`Metrics::add`]).
+    pub fn add_firings(&mut self, train: &PulseTrain, layout: &ThrusterLayout) {
+        *self.thruster_propellant_kg.get_or_insert(0.0) += train.propellant_kg(layout);
+        self.summary.thruster_firings += train.firings() as u64;
+    }
+
     /// The summary (Δv, propellant) and the series, if kept, once the run ended.
     pub fn finish(mut self, scenario: &Scenario, stop: Stop) -> (Summary, Option<Series>) {
         let m = &mut self.summary;
@@ -231,7 +245,8 @@ impl Metrics {
         m.mode = self.mode.clone();
         m.stop = stop.name().into();
         m.base_delta_v_mps = m.base_force_impulse_ns / self.mass;
-        m.propellant_kg = propellant_kg(m.base_force_impulse_ns, self.isp);
+        m.propellant_kg =
+            self.thruster_propellant_kg.unwrap_or_else(|| propellant_kg(m.base_force_impulse_ns, self.isp));
         m.saturated_fraction = if self.steps == 0 { 0.0 } else { self.saturated_steps as f64 / self.steps as f64 };
         (self.summary, self.series)
     }

@@ -5,6 +5,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use super::{ArmTaskKind, MissionError, Scenario};
 use crate::core::{
+    actuation::ThrusterLayout,
     control::{
         ArmTask, BaseTrajectory, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits, OperationMode, Pd,
         Pose, TumblingTarget,
@@ -29,6 +30,7 @@ pub struct Mission {
     base: BaseTrajectory,
     target: TumblingTarget,
     q0: Vec<f64>,
+    thrusters: Option<ThrusterLayout>,
 }
 
 /// The unit quaternion of a scenario's `[x, y, z, w]` attitude `key`.
@@ -108,7 +110,8 @@ impl Mission {
             }
         }
         super::grasp_stability::check_grasp_stability(scenario, &model, end_effector)?;
-        Ok(Self { scenario: scenario.clone(), model, environment, end_effector, base, target, q0 })
+        let thrusters = scenario.actuators.thruster_layout(scenario.simulation.dt)?;
+        Ok(Self { scenario: scenario.clone(), model, environment, end_effector, base, target, q0, thrusters })
     }
 
     /// The robot.
@@ -216,6 +219,11 @@ impl Mission {
             joint_torque: l.joint_torque.unwrap_or(f64::INFINITY),
             joint_rate: l.joint_rate.unwrap_or(f64::INFINITY),
         }
+    }
+
+    /// The thruster layout driving the base (`None`: the ideal wrench), docs/actuators.md.
+    pub fn thrusters(&self) -> Option<&ThrusterLayout> {
+        self.thrusters.as_ref()
     }
 
     /// Index of the end-effector frame.

@@ -8,6 +8,7 @@ use super::capture::Capture;
 use super::limits::divergence;
 use super::{ArmTaskKind, Metrics, Mission, MissionError, Series, Summary};
 use crate::core::{
+    actuation::{allocate, AxisMask, PulseModulator, PulseTrain, ThrusterLayout},
     control::{
         joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, OperationMode, Pd,
         Pose,
@@ -93,6 +94,14 @@ impl Law {
         }
     }
 
+    /// Whether the law drives the base at `t` (every mode but free-floating; the detumble).
+    fn drives_base(&self, t: f64) -> bool {
+        match self {
+            Law::Mission(c) => c.base_reference(t).is_some(),
+            Law::Detumble(_) => true,
+        }
+    }
+
     /// The base reference regulated to (none for the detumble, which damps rates).
     fn base_reference(&self, t: f64) -> Option<BaseReference> {
         match self {
@@ -111,6 +120,8 @@ struct Evaluation {
     grasp_point_t: Vector3<f64>,
     arm_reaction_b: [f64; 6],
     grasp_wrench: Option<GraspWrench>,
+    /// The thrusters' on-times over the step (with a thruster layout).
+    pulses: Option<PulseTrain>,
     /// The law's output at the step's state (no hook): the first RK4 stage at the same
     /// `(t, q, v)` takes it instead of evaluating the law again, with the same result.
     first_stage: Option<FirstStage>,
@@ -156,6 +167,39 @@ pub struct MissionRun {
     q_hold: Option<Vec<f64>>,
     /// The servicer + target model once rigid.
     stack: Option<Box<Model>>,
+    /// The pulse-width modulator of the thruster layout (with one).
+    modulator: Option<PulseModulator>,
+}
+
+/// The thrusters' answer to the base wrench of `out` over a step of `dt_s` (all off when
+/// the law does not drive the base): allocated, modulated, and `out`'s base entries replaced
+/// by the wrench they deliver averaged over the step (docs/actuators.md#missions).
+fn fire(
+    layout: &ThrusterLayout,
+    modulator: &mut PulseModulator,
+    out: &mut ControlOutput,
+    dt_s: f64,
+    driven: bool,
+) -> Result<PulseTrain, crate::core::Error> {
+    if !driven {
+        modulator.reset();
+        out.tau[..6].fill(0.0);
+        return Ok(PulseTrain::off(layout.len(), dt_s));
+    }
+    let mut wrench_b = [0.0; 6];
+    wrench_b.copy_from_slice(&out.tau[..6]);
+    let allocation = allocate(layout, &wrench_b, AxisMask::ALL)?;
+    let train = modulator.modulate(layout, &allocation.thrust_n[..layout.len()])?;
+    let miss = allocation.wrench_b.iter().zip(&wrench_b).map(|(a, w)| (a - w) * (a - w)).sum::<f64>().sqrt();
+    let size = wrench_b.iter().map(|w| w * w).sum::<f64>().sqrt();
+    out.saturated |= miss > 1e-3 * (1.0 + size);
+    out.tau[..6].fill(0.0);
+    for (thruster, &on) in layout.thrusters().iter().zip(&train.on_time_s) {
+        for (x, f) in out.tau[..6].iter_mut().zip(thruster.firing_wrench_b()) {
+            *x += f * on / dt_s;
+        }
+    }
+    Ok(train)
 }
 
 /// The base pose in `q`.
@@ -204,7 +248,12 @@ impl MissionRun {
         let hold = base_pose(q0)?;
         let metrics = new_metrics(&mission, mode, steps, series);
         let capture = Capture::new(&mission)?;
+        let modulator = match mission.thrusters() {
+            Some(layout) => Some(PulseModulator::new(layout, dt)?),
+            None => None,
+        };
         Ok(Self {
+            modulator,
             capture,
             q_hold: None,
             stack: None,
@@ -352,6 +401,10 @@ impl MissionRun {
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
         }
+        let pulses = match (mission.thrusters(), self.modulator.as_mut()) {
+            (Some(layout), Some(modulator)) => Some(fire(layout, modulator, &mut out, dt, law.drives_base(t))?),
+            _ => None,
+        };
         // The arm's reaction on the base, from the RNEA of the accelerations the command makes,
         // with the environment's action at this state (the controller's when it evaluated it).
         let mut accel = data.ddq;
@@ -376,9 +429,9 @@ impl MissionRun {
             forces.fext.add_in_reference_frame(model, data, body, &w.point_t, &-w.force_t, &-w.torque_t)?;
         }
         let (root, fext) = (&forces.root, &forces.fext);
-        if out.saturated || hooked || grasp_now.is_some() {
-            // A limited or changed command, or a grasp the law does not see: the accelerations
-            // the command makes, not the ones asked for.
+        if out.saturated || hooked || grasp_now.is_some() || pulses.is_some() {
+            // A limited or changed command, thrusters, or a grasp the law does not see: the
+            // accelerations the command makes, not the ones asked for.
             aba(model, data, q, v, &out.tau[..model.nv()], root, Some(fext))?;
             accel = data.ddq;
         }
@@ -398,6 +451,19 @@ impl MissionRun {
         let after_reach = t >= mission.scenario.arm.reach_end;
         let (ee, grasp, reaction) = (&end_effector_t, &grasp_point_t, &arm_reaction_b);
         self.metrics.add(t, dt, q, &out, ee, grasp, reference.as_ref(), reaction, after_reach, last)?;
+        // The propellant the step burns: its thrusters' firings, or the ideal force's impulse.
+        let step_dt = if last { 0.0 } else { dt };
+        let propellant_kg = match (mission.thrusters(), &pulses) {
+            (Some(layout), Some(train)) if !last => {
+                self.metrics.add_firings(train, layout);
+                train.propellant_kg(layout)
+            }
+            (Some(_), _) => 0.0,
+            (None, _) => {
+                let force_n = out.tau[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
+                crate::core::actuation::propellant_kg(force_n * step_dt, mission.scenario.propulsion.isp)
+            }
+        };
         if let (Some(b), Some(series)) = (&target, self.metrics.series.as_mut()) {
             let (r, q_tc) = (b.position_t(), b.attitude_tc().coords);
             series.target_position_m.push([r.x, r.y, r.z]);
@@ -408,8 +474,7 @@ impl MissionRun {
             series.grasp_torque_nm.push(grasp_now.map_or([0.0; 3], |w| w.torque_t.into()));
         }
         if let Some(c) = self.capture.as_mut() {
-            let force_n = out.tau[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
-            c.record((t, if last { 0.0 } else { dt }), force_n, model, &mut self.control_data, (q, v))?;
+            c.record(t, propellant_kg, model, &mut self.control_data, (q, v))?;
             c.record_load(&arm_reaction_b);
         }
         if last {
@@ -423,6 +488,7 @@ impl MissionRun {
             grasp_point_t,
             arm_reaction_b,
             grasp_wrench: grasp_now,
+            pulses,
             first_stage,
         });
         Ok(StepSample {
@@ -477,32 +543,56 @@ impl MissionRun {
         // The first stage at the evaluated state takes the evaluation (none with a hook).
         let (t0, mut first_stage) = (t, e.first_stage.filter(|_| hook.is_none()));
         let (q_step, v_step) = (&*q0, &*v0);
+        // With thrusters the base takes their firings, not the law's base wrench.
+        let thrusters = self.mission.thrusters().zip(e.pulses.as_ref());
+        let thrust_only = thrusters.is_some();
         // The law hands each stage the environment's action it evaluated (docs/performance.md).
         let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| {
             if let Some(s) = first_stage.take().filter(|_| t == t0 && q == q_step && v == v_step) {
                 tau.copy_from_slice(&s.tau[..tau.len()]);
                 *forces = s.forces;
+                if thrust_only {
+                    tau[..6].fill(0.0);
+                }
                 return Ok(s.shared);
             }
             let (out, shared) = e.law.compute(model, control_data, provider, t, q, v, zero, forces)?;
             tau.copy_from_slice(&out.tau[..tau.len()]);
-            match hook.as_mut() {
+            let result = match hook.as_mut() {
                 Some(h) => h(t, q, v, tau).map(|()| shared),
                 None => Ok(shared),
+            };
+            if thrust_only {
+                tau[..6].fill(0.0);
             }
+            result
         };
         let compliant = self.capture.as_ref().is_some_and(Capture::is_compliant);
         let rigidified = match self.capture.as_mut().filter(|_| compliant) {
             Some(c) => {
                 let mut scratch = StageForces::default();
-                let mut plain =
-                    |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| law(t, q, v, tau, &mut scratch).map(|_| ());
+                // The firings act in the substeps they cover (resolved to the substep).
+                let mut plain = |ts: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
+                    law(ts, q, v, tau, &mut scratch)?;
+                    if let Some((layout, train)) = thrusters {
+                        tau.iter_mut().zip(train.wrench_b_at(layout, ts - t0)).for_each(|(x, w)| *x += w);
+                    }
+                    Ok(())
+                };
                 let ee = self.mission.end_effector();
                 c.step_compliant(&mut self.sim, self.environment.as_ref(), ee, &mut plain, poll)
             }
-            None => {
-                self.sim.step_sharing(&mut law).map(|()| false).map_err(|source| MissionError::Step { t_s: t, source })
+            None => match thrusters {
+                Some(pulsed) => {
+                    let mut plain = |ts: f64, q: &[f64], v: &[f64], tau: &mut [f64]| {
+                        law(ts, q, v, tau, &mut StageForces::default()).map(|_| ())
+                    };
+                    self.sim.step_pulsed(pulsed, &mut plain)
+                }
+                None => self.sim.step_sharing(&mut law),
             }
+            .map(|()| false)
+            .map_err(|source| MissionError::Step { t_s: t, source }),
         }?;
         if rigidified {
             self.stack = Some(Box::new(self.sim.model().clone()));

@@ -6,6 +6,7 @@ mod clock;
 pub use clock::Clock;
 
 use crate::core::{
+    actuation::{rk4_pulsed_period, PulseTrain, ThrusterLayout},
     config::check_vector,
     dynamics::{kinetic_energy, momentum},
     integrate::{dopri5_advance, rk4_step_sharing, ForceProvider, StageForces, Tolerances},
@@ -203,6 +204,30 @@ impl Simulator {
             |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| control(t, q, v, tau, forces),
             &mut self.q_next,
             &mut self.v_next,
+        )?;
+        self.commit_step();
+        Ok(())
+    }
+
+    /// Advances by `dt` with the thrusters of `layout` firing as `train` says (period `dt`,
+    /// from the start of the step) on top of `control`: the step is split at the switch-off
+    /// times and each piece is one RK4 step (docs/actuators.md#integration), whatever the
+    /// integrator chosen.
+    pub fn step_pulsed(
+        &mut self,
+        (layout, train): (&ThrusterLayout, &PulseTrain),
+        control: &mut Control<'_>,
+    ) -> Result<(), Error> {
+        let env = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
+        rk4_pulsed_period(
+            &self.model,
+            &mut self.data,
+            env,
+            (layout, train),
+            self.clock.t(),
+            (&self.q, &self.v),
+            |t: f64, q: &[f64], v: &[f64], tau: &mut [f64]| control(t, q, v, tau),
+            (&mut self.q_next, &mut self.v_next),
         )?;
         self.commit_step();
         Ok(())

@@ -5,7 +5,8 @@ use std::collections::BTreeSet;
 
 use cfsr::core::control::OperationMode;
 use cfsr::mission::{
-    scenario_reference_markdown, BodyOverride, DragSpec, ModeSwitch, Scenario, SrpSpec, TargetDynamics, FIELDS,
+    scenario_reference_markdown, BodyOverride, DragSpec, ModeSwitch, Scenario, SrpSpec, TargetDynamics, ThrusterSpec,
+    FIELDS,
 };
 
 /// `robot.bodies.NAME.LEAF` as the key table writes it, `robot.bodies.<name>.LEAF`.
@@ -74,6 +75,15 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
         BodyOverride { mass: Some(500.0), com: Some([0.0; 3]), inertia: Some([100.0, 110.0, 120.0, 0.0, 0.0, 0.0]) },
     );
     s.mode.switches.push(ModeSwitch { t: 10.0, mode: OperationMode::FreeFloating });
+    s.actuators.thruster.push(ThrusterSpec {
+        position: [0.0; 3],
+        direction: [1.0, 0.0, 0.0],
+        max_thrust: 1.0,
+        min_on_time: 0.0,
+        isp: 220.0,
+        magnitude_error: 0.0,
+        misalignment: [0.0; 3],
+    });
     let table: toml::Table = toml::from_str(&s.to_toml()).unwrap();
     let mut serialised = BTreeSet::new();
     leaf_keys("", &table, &mut serialised);

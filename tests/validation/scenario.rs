@@ -21,8 +21,14 @@ fn document(field: &Field, value: &str) -> String {
         Some((section, leaf)) => match leaf.split_once("[].") {
             None => format!("[{section}]\n{leaf} = {value}\n"),
             Some((list, item)) => {
-                let partner = if item == "t" { "mode = \"free_floating\"" } else { "t = 1.0" };
-                format!("[[{section}.{list}]]\n{item} = {value}\n{partner}\n")
+                // Valid values of the entry's other required keys.
+                let required: &[(&str, &str)] = match list {
+                    "switches" => &[("t", "1.0"), ("mode", "\"free_floating\"")],
+                    _ => &[("position", "[0.0, 0.0, 0.0]"), ("direction", "[1.0, 0.0, 0.0]"), ("max_thrust", "1.0")],
+                };
+                let partners: String =
+                    required.iter().filter(|(k, _)| *k != item).map(|(k, v)| format!("{k} = {v}\n")).collect();
+                format!("[[{section}.{list}]]\n{item} = {value}\n{partners}")
             }
         },
     }

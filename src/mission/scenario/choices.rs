@@ -55,3 +55,31 @@ impl ArmTaskKind {
 }
 
 cfsr_core::named_variants!(ArmTaskKind, "arm task");
+
+/// `actuators.model`: what drives the base (docs/actuators.md#missions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ActuatorModel {
+    /// The commanded base wrench itself, its force and moment clipped by `limits.base_force`
+    /// and `limits.base_torque`.
+    Ideal,
+    /// The `[[actuators.thruster]]` layout: allocated, pulse-width modulated and integrated
+    /// over each firing.
+    Thrusters,
+}
+
+impl ActuatorModel {
+    /// Every variant, in the order of [`ActuatorModel::NAMES`].
+    pub const ALL: [ActuatorModel; 2] = [ActuatorModel::Ideal, ActuatorModel::Thrusters];
+    /// The accepted names: `"ideal"`, `"thrusters"`.
+    pub const NAMES: [&'static str; 2] = ["ideal", "thrusters"];
+
+    /// Snake-case name, as used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ActuatorModel::Ideal => "ideal",
+            ActuatorModel::Thrusters => "thrusters",
+        }
+    }
+}
+
+cfsr_core::named_variants!(ActuatorModel, "actuator model");

@@ -5,7 +5,7 @@
 use cfsr_core::control::OperationMode;
 use cfsr_core::orbit::RelativeGravity;
 
-use super::{ArmTaskKind, TargetDynamics};
+use super::{ActuatorModel, ArmTaskKind, TargetDynamics};
 
 /// One end of a numeric range.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -393,6 +393,42 @@ pub const FIELDS: &[Field] = &[
     optional("limits.base_torque", real(Gt(0.0), Ge(1.0e9)), "N m", "unlimited", "Largest base torque."),
     optional("limits.joint_torque", real(Gt(0.0), Ge(1.0e9)), "N m", "unlimited", "Largest joint torque."),
     optional("limits.joint_rate", real(Gt(0.0), Ge(MAX_RATE)), "rad/s", "unlimited", "Largest commanded joint rate."),
+    field(
+        "actuators.model",
+        Kind::Choice(&ActuatorModel::NAMES),
+        "",
+        "What drives the base: `ideal` (the commanded wrench within `limits`) or `thrusters` (the `[[actuators.thruster]]` layout, docs/actuators.md).",
+    ),
+    field("actuators.thruster[].position", vec3(Ge(-FAR_M), Ge(FAR_M)), "m", "Thruster position, base frame."),
+    field(
+        "actuators.thruster[].direction",
+        vec3(Ge(-1.0), Ge(1.0)),
+        "",
+        "Unit direction of the thruster's force on the base, base axes.",
+    ),
+    field("actuators.thruster[].max_thrust", real(Gt(0.0), Ge(1.0e6)), "N", "Thrust while firing."),
+    optional(
+        "actuators.thruster[].min_on_time",
+        real(Ge(0.0), Ge(MAX_TIME_S)),
+        "s",
+        "0 s",
+        "Shortest firing; at most `simulation.dt`.",
+    ),
+    optional("actuators.thruster[].isp", real(Gt(0.0), Ge(1.0e5)), "s", "220 s", "Specific impulse."),
+    optional(
+        "actuators.thruster[].magnitude_error",
+        real(Gt(-1.0), Ge(1.0)),
+        "",
+        "0",
+        "Relative thrust error: the thruster delivers (1 + this) times `max_thrust`; unknown to the allocation.",
+    ),
+    optional(
+        "actuators.thruster[].misalignment",
+        vec3(Ge(-1.5), Ge(1.5)),
+        "rad",
+        "none",
+        "Misalignment rotation vector (base axes) of the delivered direction; unknown to the allocation.",
+    ),
     field(
         "ik.base_linear_weight",
         real(Gt(0.0), Ge(1.0e6)),

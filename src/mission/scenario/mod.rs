@@ -3,6 +3,7 @@
 //! optional (the defaults are the built-in approach-and-capture case); unknown keys and
 //! out-of-range values are errors that name the key.
 
+mod actuators;
 mod bodies;
 mod check;
 mod choices;
@@ -18,8 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::core::control::OperationMode;
 
+pub use actuators::{ActuatorsSpec, ThrusterSpec};
 pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
-pub use choices::{ArmTaskKind, TargetDynamics};
+pub use choices::{ActuatorModel, ArmTaskKind, TargetDynamics};
 pub use environment::{DragSpec, EnvironmentSpec, SrpSpec};
 pub use error::ScenarioError;
 pub use fields::{Field, Kind, Limit, FIELDS, MAX_GRASP_STEP_TIMES_RATE, MAX_STEP_TIMES_RATE};
@@ -55,6 +57,8 @@ pub struct Scenario {
     pub gains: GainsSpec,
     /// Actuator limits.
     pub limits: LimitsSpec,
+    /// What drives the base: the ideal wrench or a thruster layout.
+    pub actuators: ActuatorsSpec,
     /// Inverse-kinematics weights.
     pub ik: IkSpec,
     /// Propulsion, for propellant accounting.
@@ -431,6 +435,7 @@ impl Default for Scenario {
             arm: ArmSpec::default(),
             gains: GainsSpec::default(),
             limits: LimitsSpec::default(),
+            actuators: ActuatorsSpec::default(),
             ik: IkSpec::default(),
             propulsion: PropulsionSpec::default(),
             simulation: SimulationSpec::default(),

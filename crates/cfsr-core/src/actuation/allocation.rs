@@ -213,7 +213,8 @@ pub fn check_reachable(layout: &ThrusterLayout, axes: AxisMask) -> Result<()> {
             let mut w = [0.0; 6];
             w[axis] = sign * s;
             let a = allocate(layout, &w, axes)?;
-            let miss = (0..6).filter(|&k| axes.0[k]).map(|k| (a.wrench_b[k] - w[k]) * (a.wrench_b[k] - w[k])).sum::<f64>();
+            let miss =
+                (0..6).filter(|&k| axes.0[k]).map(|k| (a.wrench_b[k] - w[k]) * (a.wrench_b[k] - w[k])).sum::<f64>();
             if crate::math::sqrt(miss).is_nan() || crate::math::sqrt(miss) > 1e-2 * s {
                 return Err(Error::UnreachableAxis { axis });
             }
