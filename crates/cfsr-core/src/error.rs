@@ -65,6 +65,9 @@ pub enum Error {
     /// Thruster `index` of a layout has an out-of-range `key` (docs/actuators.md#thrusters):
     /// `reason` says what the key must be.
     InvalidThruster { index: usize, key: &'static str, reason: &'static str },
+    /// Reaction wheel `index` has an out-of-range `key` (docs/actuators.md#reaction-wheels):
+    /// `reason` says what the key must be.
+    InvalidWheel { index: usize, key: &'static str, reason: &'static str },
     /// The thruster layout cannot produce a commanded wrench axis in both signs
     /// (`axis`: 0..3 force x, y, z; 3..6 moment x, y, z, base axes).
     UnreachableAxis { axis: usize },
@@ -143,6 +146,9 @@ impl fmt::Display for Error {
             }
             Error::InvalidThruster { index, key, reason } => {
                 write!(f, "thruster {index}: `{key}` must be {reason}")
+            }
+            Error::InvalidWheel { index, key, reason } => {
+                write!(f, "reaction wheel {index}: `{key}` must be {reason}")
             }
             Error::UnreachableAxis { axis } => write!(
                 f,

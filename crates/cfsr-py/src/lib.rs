@@ -5,6 +5,7 @@
 //! maps errors onto Python exceptions. No call panics across the boundary: every fallible core
 //! call returns a `Result` that becomes a `ValueError`/`KeyError`/`OSError`.
 
+mod actuation;
 mod batch;
 mod campaign;
 mod cli;
@@ -16,6 +17,7 @@ mod sim;
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
+use cfsr_core::actuation::{add_reaction_wheels, WheelSet};
 use cfsr_core::dynamics::{self, ExternalForces, RootMotion};
 use cfsr_core::kinematics::{self, ReferenceFrame};
 use cfsr_core::report::{paper_model, PaperModel};
@@ -54,6 +56,8 @@ use convert::{array1, array2, array2_from_vec, array3_from_vec, contiguous_vecto
 #[pyclass(frozen, module = "cfsr")]
 struct Robot {
     model: Box<Model>,
+    /// Its reaction wheels (the last joints), if any.
+    wheels: Option<WheelSet>,
     data: Mutex<Box<Data>>,
     /// Workspaces of the batch methods' tasks.
     workspaces: batch::Workspaces,
@@ -61,7 +65,12 @@ struct Robot {
 
 impl Robot {
     fn new(model: Model) -> Self {
-        Self { model: Box::new(model), data: Mutex::new(Box::new(Data::new())), workspaces: Default::default() }
+        Self {
+            model: Box::new(model),
+            wheels: None,
+            data: Mutex::new(Box::new(Data::new())),
+            workspaces: Default::default(),
+        }
     }
 
     /// The workspace (a panic cannot happen inside the core, but a poisoned lock is recovered
@@ -132,6 +141,57 @@ impl Robot {
     #[staticmethod]
     fn default() -> PyResult<Self> {
         cfsr_core::robots::default_servicer().map(Self::new).map_err(core_err)
+    }
+
+    /// This robot with reaction wheels on its base (docs/actuators.md#reaction-wheels): each
+    /// wheel is a dict with ``axis`` (unit, base axes), ``inertia`` (kg m², about the spin
+    /// axis), ``max_torque`` (N m), ``max_speed`` (rad/s) and optionally ``viscous_friction``
+    /// (N m s/rad) and ``coulomb_friction`` (N m). The wheels become the last joints (their
+    /// speeds relative to the base are the last entries of ``v``, their motor torques those of
+    /// ``tau``), and their rotors are moved out of the base, whose mass properties are taken as
+    /// the locked-rotor ones. Raises ``ValueError`` naming the wheel and key.
+    fn with_reaction_wheels(&self, wheels: Vec<Bound<'_, PyDict>>) -> PyResult<Self> {
+        if self.wheels.is_some() {
+            return Err(PyValueError::new_err("this robot already has reaction wheels"));
+        }
+        let wheels = actuation::reaction_wheels(&wheels)?;
+        let mut model = (*self.model).clone();
+        let set = add_reaction_wheels(&mut model, &wheels).map_err(core_err)?;
+        Ok(Self { wheels: Some(set), ..Self::new(model) })
+    }
+
+    /// The generalized force (nv,) of the wheel motors for ``command`` (N m, one per wheel) at
+    /// the wheel speeds of ``v``: each motor torque within its ``max_torque``, none that drives
+    /// a wheel past ``max_speed``, less the wheel's friction; zero elsewhere. Also returns
+    /// whether a limit cut a command.
+    fn reaction_wheel_torques<'py>(
+        &self,
+        py: Python<'py>,
+        v: &Bound<'py, PyAny>,
+        command: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, bool)> {
+        let set = self.wheels.as_ref().ok_or_else(|| PyValueError::new_err("this robot has no reaction wheels"))?;
+        let (mut vb, mut cb) = ([0.0; MAX_NV], [0.0; MAX_NV]);
+        let v = vector(v, "v", self.nv(), &mut vb)?;
+        let command = vector(command, "command", set.len(), &mut cb)?;
+        let mut tau = vec![0.0; self.nv()];
+        let limited = set.apply(v, command, &mut tau).map_err(core_err)?;
+        Ok((array1(py, &tau), limited))
+    }
+
+    /// The wheels' angular momentum relative to the base, ``h_w = Σ J Ω a`` (N m s, base
+    /// axes), at the speeds of ``v``; the robot's total angular momentum is its locked-rotor
+    /// momentum plus ``R_B h_w``.
+    fn reaction_wheel_momentum<'py>(
+        &self,
+        py: Python<'py>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let set = self.wheels.as_ref().ok_or_else(|| PyValueError::new_err("this robot has no reaction wheels"))?;
+        let mut vb = [0.0; MAX_NV];
+        let v = vector(v, "v", self.nv(), &mut vb)?;
+        let h = set.momentum_b(v).map_err(core_err)?;
+        Ok(array1(py, h.as_slice()))
     }
 
     fn __repr__(&self) -> String {

@@ -62,6 +62,15 @@ class Robot:
     @staticmethod
     def default() -> "Robot":
         """The built-in dual-arm servicer spacecraft."""
+    def with_reaction_wheels(self, wheels: List[Dict[str, Any]]) -> "Robot":
+        """This robot with reaction wheels on its base, as its last joints (rotors moved out of the
+        locked-rotor base); each dict: axis, inertia, max_torque, max_speed[, viscous_friction,
+        coulomb_friction]."""
+    def reaction_wheel_torques(self, v: _ArrayLike, command: _ArrayLike) -> Tuple[_F64, bool]:
+        """Generalized force (nv,) of the wheel motors for ``command`` within the limits, less friction,
+        and whether a limit cut it."""
+    def reaction_wheel_momentum(self, v: _ArrayLike) -> _F64:
+        """The wheels' angular momentum relative to the base (N m s, base axes)."""
     @property
     def name(self) -> str: ...
     @property
