@@ -284,33 +284,67 @@ fn a_step_past_a_physical_bound_stops_the_run_naming_the_time_and_the_cause() {
     assert!(std::error::Error::source(&err).is_none());
 }
 
-/// The 12-thruster example (docs/actuators.md#missions).
-fn thruster_scenario() -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/scenarios/thrusters.toml");
-    Scenario::from_file(std::path::Path::new(path)).unwrap()
+/// The actuator example (docs/actuators.md#missions): 12 thrusters and a 4-wheel pyramid.
+const ACTUATORS: &str = include_str!("../examples/scenarios/actuators.toml");
+
+/// The example without its wheels (thrusters only) or without its thrusters (wheels only).
+fn without(kind: &str) -> String {
+    let mut parts = ACTUATORS.split("\n[[").map(str::to_owned).collect::<Vec<_>>();
+    parts.retain(|p| !p.starts_with(&format!("actuators.{kind}]]")));
+    parts.join("\n[[")
+}
+
+fn scenario(text: &str) -> Scenario {
+    Scenario::from_toml(text, None).unwrap()
 }
 
 #[test]
-fn the_default_task_flies_on_twelve_thrusters_and_free_floating_fires_none() {
-    let scenario = thruster_scenario();
-    let s = fly(&scenario, None);
-    assert!(s.final_ee_error_m < 0.01 && s.max_ee_error_after_reach_m < 0.01, "{s:?}");
-    assert!(s.thruster_firings > 0);
-    // Each step's net force is at most the sum of its firings' thrusts (all at one Isp), so
-    // the thrusters burn at least the propellant of the net force impulse, and a fraction more
-    // for the moments the pairs make.
-    let net = s.base_force_impulse_ns / (220.0 * 9.80665);
-    assert!(s.propellant_kg >= net && s.propellant_kg < 3.0 * net, "{} vs {net}", s.propellant_kg);
-    // Each thruster pushes at most 10 N for the whole step: no more than two per axis and sign.
-    assert!(s.max_base_force_n <= 2.0 * 10.0 * 3f64.sqrt() + 1e-9, "{}", s.max_base_force_n);
-    let free = fly(&scenario, Some(OperationMode::FreeFloating));
+fn the_default_task_flies_on_thrusters_and_wheels_and_free_floating_fires_none() {
+    let both = fly(&scenario(ACTUATORS), None);
+    let thrusters = fly(&scenario(&without("reaction_wheel")), None);
+    for s in [&both, &thrusters] {
+        assert!(s.final_ee_error_m < 0.01 && s.max_ee_error_after_reach_m < 0.01, "{s:?}");
+        assert!(s.thruster_firings > 0);
+        // Each step's net force is at most the sum of its firings' thrusts (all at one Isp), so
+        // the thrusters burn at least the propellant of the net force impulse.
+        let net = s.base_force_impulse_ns / (220.0 * 9.80665);
+        assert!(s.propellant_kg >= net && s.propellant_kg < 3.0 * net, "{} vs {net}", s.propellant_kg);
+        // Each thruster pushes at most 10 N for the whole step: no more than two per axis and sign.
+        assert!(s.max_base_force_n <= 2.0 * 10.0 * 3f64.sqrt() + 1e-9, "{}", s.max_base_force_n);
+    }
+    // The wheels take the moments the thruster pairs made: less propellant, fewer firings.
+    assert!(both.propellant_kg < thrusters.propellant_kg, "{} vs {}", both.propellant_kg, thrusters.propellant_kg);
+    assert!(both.thruster_firings < thrusters.thruster_firings);
+    assert!(both.peak_wheel_speed_rad_s > 1.0 && both.peak_wheel_speed_rad_s <= 600.0 + 1.0);
+    assert_eq!((thrusters.peak_wheel_speed_rad_s, thrusters.wheel_saturated_s), (0.0, 0.0));
+    let free = fly(&scenario(ACTUATORS), Some(OperationMode::FreeFloating));
     assert_eq!((free.thruster_firings, free.propellant_kg, free.max_base_force_n), (0, 0.0, 0.0));
+    // No motor torque: a wheel's speed relative to the base only follows the base's turn.
+    assert!(free.peak_wheel_speed_rad_s < 0.2, "{}", free.peak_wheel_speed_rad_s);
 }
 
 #[test]
-fn thruster_errors_name_the_key() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/scenarios/thrusters.toml")).unwrap();
+fn wheels_alone_hold_the_attitude_and_leave_the_translation_free() {
+    // Free-flying with the wheels only: the base turns far less than free-floating while the arm
+    // reaches (the wheels' 0.2 N m are below the arm's peak reaction, so not zero), and its
+    // translation is free: it drifts, where the thrusters hold it.
+    let flying = |text: &str| text.replace("[actuators]", "[mode]\ninitial = \"free_flying\"\n\n[actuators]");
+    let wheels = fly(&scenario(&flying(&without("thruster"))), None);
+    let free = fly(&scenario(&flying(&without("thruster"))), Some(OperationMode::FreeFloating));
+    let held = fly(&scenario(&flying(ACTUATORS)), None);
+    eprintln!(
+        "base rotation {:.4} (wheels) vs {:.4} rad (free-floating), displacement {:.3} (wheels) vs {:.4} m (thrusters too)",
+        wheels.base_attitude_change_rad, free.base_attitude_change_rad, wheels.base_displacement_m, held.base_displacement_m
+    );
+    assert_eq!((wheels.thruster_firings, wheels.propellant_kg), (0, 0.0));
+    assert!(wheels.base_attitude_change_rad < 0.25 * free.base_attitude_change_rad);
+    assert!(wheels.base_displacement_m > 10.0 * held.base_displacement_m);
+    assert!(wheels.peak_wheel_speed_rad_s > 1.0 && wheels.wheel_saturated_s > 0.0);
+}
+
+#[test]
+fn actuator_errors_name_the_key() {
+    let text = ACTUATORS;
     let cases = [
         (
             text.replacen("direction = [1.0, 0.0, 0.0]", "direction = [1.0, 1.0, 0.0]", 1),
@@ -324,22 +358,42 @@ fn thruster_errors_name_the_key() {
         (text.replacen("max_thrust = 10.0", "max_thrust = -1.0", 1), "actuators.thruster[0].max_thrust"),
         (text.replacen("max_thrust = 10.0\n", "", 1), "actuators.thruster[0].max_thrust"),
         (text.replacen("isp = 220.0", "isp = 0.0", 1), "actuators.thruster[0].isp"),
-        (text.replacen("model = \"thrusters\"", "model = \"ideal\"", 1), "actuators.model"),
-        (text.replacen("model = \"thrusters\"", "model = \"jets\"", 1), "actuators.model"),
-        (text.split("[[actuators.thruster]]").next().unwrap().to_owned(), "actuators.thruster"),
-        // Only the +x, −x and y thrusters: no z force, no moment about x or y.
+        (text.replacen("model = \"layout\"", "model = \"ideal\"", 1), "actuators.model"),
+        (text.replacen("model = \"layout\"", "model = \"jets\"", 1), "actuators.model"),
+        (text.split("\n[[").next().unwrap().to_owned(), "actuators.thruster"),
+        (text.replacen("inertia = 0.05", "inertia = -0.05", 1), "actuators.reaction_wheel[0].inertia"),
+        (text.replacen("inertia = 0.05", "inertia = 500.0", 1), "actuators.reaction_wheel[0].inertia"),
+        (text.replacen("axis = [0.816", "axis = [0.9", 1), "actuators.reaction_wheel[0].axis"),
+        (text.replacen("max_speed = 600.0\n", "", 1), "actuators.reaction_wheel[0].max_speed"),
+        (text.replacen("max_torque = 0.2", "max_torque = 0.0", 1), "actuators.reaction_wheel[0].max_torque"),
+        // No z force (only the x and y thrusters); without wheels, no moment about x or y either.
         (
-            text.split("[[actuators.thruster]]").take(9).collect::<Vec<_>>().join("[[actuators.thruster]]"),
+            ACTUATORS.split("\n[[").filter(|p| !p.contains("direction = [0.0, 0.0,")).collect::<Vec<_>>().join("\n[["),
             "actuators.thruster",
         ),
+        (
+            without("reaction_wheel").replacen(
+                "\n[[actuators.thruster]]\nposition = [-0.6, 0.6, 0.0]",
+                "\n[[actuators.x]]\n",
+                0,
+            ),
+            "actuators.thruster",
+        ),
+        // Wheels do not fly a free-target capture.
+        (text.replacen("[actuators]", "[target]\ndynamics = \"free\"\n\n[actuators]", 1), "actuators.reaction_wheel"),
     ];
-    for (toml, key) in cases {
+    for (k, (toml, key)) in cases.into_iter().enumerate() {
         let e = Scenario::from_toml(&toml, None).and_then(|s| {
             Mission::new(&s).map(|_| s).map_err(|e| match e {
                 MissionError::Scenario(s) => s,
                 other => panic!("{key}: {other}"),
             })
         });
+        if k == 15 {
+            // The thruster-only layout itself is valid.
+            assert!(e.is_ok(), "{e:?}");
+            continue;
+        }
         let e = e.expect_err(key);
         assert_eq!(e.key(), Some(key), "{e}");
     }

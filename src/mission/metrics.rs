@@ -36,6 +36,10 @@ pub struct Summary {
     pub propellant_kg: f64,
     /// Thruster firings: (thruster, step) pairs with a non-zero on-time (0 for the ideal wrench).
     pub thruster_firings: u64,
+    /// Largest reaction-wheel speed relative to the base (rad/s; 0 without wheels).
+    pub peak_wheel_speed_rad_s: f64,
+    /// Time with a wheel limit (torque or speed) keeping the wheels from the moment asked (s).
+    pub wheel_saturated_s: f64,
     /// ∫|F_b| dt (N s).
     pub base_force_impulse_ns: f64,
     /// ∫|τ_b| dt (N m s).
@@ -142,6 +146,8 @@ impl Metrics {
                 base_delta_v_mps: 0.0,
                 propellant_kg: 0.0,
                 thruster_firings: 0,
+                peak_wheel_speed_rad_s: 0.0,
+                wheel_saturated_s: 0.0,
                 base_force_impulse_ns: 0.0,
                 base_torque_impulse_nms: 0.0,
                 joint_torque_impulse_nms: 0.0,
@@ -236,6 +242,16 @@ impl Metrics {
     pub fn add_firings(&mut self, train: &PulseTrain, layout: &ThrusterLayout) {
         *self.thruster_propellant_kg.get_or_insert(0.0) += train.propellant_kg(layout);
         self.summary.thruster_firings += train.firings() as u64;
+    }
+
+    /// Adds the reaction wheels of a step of `dt_s` (s; 0 for the last sample): their speeds
+    /// (rad/s) at its start and whether a limit kept them from the moment asked.
+    pub fn add_wheels(&mut self, speeds_radps: &[f64], limited: bool, dt_s: f64) {
+        let m = &mut self.summary;
+        m.peak_wheel_speed_rad_s = speeds_radps.iter().fold(m.peak_wheel_speed_rad_s, |a, s| a.max(s.abs()));
+        if limited {
+            m.wheel_saturated_s += dt_s;
+        }
     }
 
     /// The summary (Δv, propellant) and the series, if kept, once the run ended.

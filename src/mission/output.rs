@@ -213,6 +213,13 @@ pub fn summary_table(s: &Summary) -> String {
         ("saturated steps", format!("{:.1} %", 100.0 * s.saturated_fraction)),
     ];
     let mut rows = rows.to_vec();
+    if s.thruster_firings > 0 {
+        rows.push(("thruster firings", s.thruster_firings.to_string()));
+    }
+    if s.peak_wheel_speed_rad_s > 0.0 {
+        let wheels = format!("{:.1} rad/s peak, {:.2} s at a limit", s.peak_wheel_speed_rad_s, s.wheel_saturated_s);
+        rows.push(("reaction wheels", wheels));
+    }
     rows.extend(s.capture.as_ref().map(super::capture::summary_rows).unwrap_or_default());
     let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
     rows.iter().map(|(k, v)| format!("{k:<width$}  {v}\n")).collect()

@@ -3,9 +3,9 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::{ArmTaskKind, MissionError, Scenario};
+use super::{ArmTaskKind, MissionError, Scenario, ScenarioError, TargetDynamics};
 use crate::core::{
-    actuation::ThrusterLayout,
+    actuation::{ThrusterLayout, WheelSet},
     control::{
         ArmTask, BaseTrajectory, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits, OperationMode, Pd,
         Pose, TumblingTarget,
@@ -31,6 +31,9 @@ pub struct Mission {
     target: TumblingTarget,
     q0: Vec<f64>,
     thrusters: Option<ThrusterLayout>,
+    /// The robot with its reaction wheels, the model the simulation integrates (`model` is
+    /// the controller's: wheels locked).
+    plant: Option<Box<(Model, WheelSet)>>,
 }
 
 /// The unit quaternion of a scenario's `[x, y, z, w]` attitude `key`.
@@ -111,7 +114,20 @@ impl Mission {
         }
         super::grasp_stability::check_grasp_stability(scenario, &model, end_effector)?;
         let thrusters = scenario.actuators.thruster_layout(scenario.simulation.dt)?;
-        Ok(Self { scenario: scenario.clone(), model, environment, end_effector, base, target, q0, thrusters })
+        let mut plant = model.clone();
+        let plant = match scenario.actuators.add_wheels(&mut plant)? {
+            Some(_) if scenario.target.dynamics == TargetDynamics::Free => {
+                return Err(MissionError::Scenario(ScenarioError::Inconsistent {
+                    keys: vec!["actuators.reaction_wheel", "target.dynamics"],
+                    message: "a capture of a free target (`target.dynamics` = \"free\") flies on thrusters or the \
+                              ideal wrench: remove the `[[actuators.reaction_wheel]]`"
+                        .into(),
+                }))
+            }
+            Some(wheels) => Some(Box::new((plant, wheels))),
+            None => None,
+        };
+        Ok(Self { scenario: scenario.clone(), model, environment, end_effector, base, target, q0, thrusters, plant })
     }
 
     /// The robot.
@@ -219,6 +235,25 @@ impl Mission {
             joint_torque: l.joint_torque.unwrap_or(f64::INFINITY),
             joint_rate: l.joint_rate.unwrap_or(f64::INFINITY),
         }
+    }
+
+    /// The model the simulation integrates: the robot with its reaction wheels as its last
+    /// joints, or [`Mission::model`] without wheels.
+    pub fn plant_model(&self) -> &Model {
+        self.plant.as_deref().map_or(&self.model, |(m, _)| m)
+    }
+
+    /// The reaction wheels (`None`: none), the last joints of [`Mission::plant_model`].
+    pub fn wheels(&self) -> Option<&WheelSet> {
+        self.plant.as_deref().map(|(_, w)| w)
+    }
+
+    /// The initial configuration of [`Mission::plant_model`]: the robot's, then each wheel's
+    /// angle, 0.
+    pub fn plant_initial_configuration(&self) -> Vec<f64> {
+        let mut q = self.q0.clone();
+        q.resize(self.plant_model().nq(), 0.0);
+        q
     }
 
     /// The thruster layout driving the base (`None`: the ideal wrench), docs/actuators.md.

@@ -8,7 +8,7 @@ use super::capture::Capture;
 use super::limits::divergence;
 use super::{ArmTaskKind, Metrics, Mission, MissionError, Series, Summary};
 use crate::core::{
-    actuation::{allocate, AxisMask, PulseModulator, PulseTrain, ThrusterLayout},
+    actuation::{allocate, AxisMask, PulseModulator, PulseTrain, MAX_WHEELS},
     control::{
         joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, OperationMode, Pd,
         Pose,
@@ -120,8 +120,8 @@ struct Evaluation {
     grasp_point_t: Vector3<f64>,
     arm_reaction_b: [f64; 6],
     grasp_wrench: Option<GraspWrench>,
-    /// The thrusters' on-times over the step (with a thruster layout).
-    pulses: Option<PulseTrain>,
+    /// What the actuators do over the step (with an actuator layout).
+    actuation: Option<Actuation>,
     /// The law's output at the step's state (no hook): the first RK4 stage at the same
     /// `(t, q, v)` takes it instead of evaluating the law again, with the same result.
     first_stage: Option<FirstStage>,
@@ -171,35 +171,81 @@ pub struct MissionRun {
     modulator: Option<PulseModulator>,
 }
 
-/// The thrusters' answer to the base wrench of `out` over a step of `dt_s` (all off when
-/// the law does not drive the base): allocated, modulated, and `out`'s base entries replaced
-/// by the wrench they deliver averaged over the step (docs/actuators.md#missions).
-fn fire(
-    layout: &ThrusterLayout,
-    modulator: &mut PulseModulator,
+/// What the actuators do over one step (docs/actuators.md#missions).
+#[derive(Clone, Copy)]
+struct Actuation {
+    /// The thrusters' on-times (with thrusters).
+    pulses: Option<PulseTrain>,
+    /// The wheels' motor commands (N m), held over the step (with wheels).
+    wheel_command_nm: [f64; MAX_WHEELS],
+    /// Whether a wheel limit kept the wheels from the moment asked of them.
+    wheels_limited: bool,
+}
+
+/// The actuators' answer to the base wrench of `out` at the step's state (docs/actuators.md#missions):
+/// the wheels take the moment (with the gyroscopic moment of their momentum and, above the
+/// dumping threshold, the unloading), the thrusters the force and the moment the wheels leave;
+/// all off when the law does not drive the base. `out`'s base entries become the wrench the
+/// actuators deliver over the step (thrusters averaged; wheels' reaction less the gyroscopic
+/// moment). `v_plant` is the plant's velocity (wheel speeds last), `frame_rate_b` the
+/// reference frame's angular velocity in base axes.
+fn actuate(
+    mission: &Mission,
+    modulator: Option<&mut PulseModulator>,
     out: &mut ControlOutput,
-    dt_s: f64,
+    (v_plant, frame_rate_b): (&[f64], Vector3<f64>),
     driven: bool,
-) -> Result<PulseTrain, crate::core::Error> {
+) -> Result<Actuation, crate::core::Error> {
+    let dt_s = mission.scenario.simulation.dt;
+    let layout = mission.thrusters();
+    let mut act = Actuation { pulses: None, wheel_command_nm: [0.0; MAX_WHEELS], wheels_limited: false };
     if !driven {
-        modulator.reset();
-        out.tau[..6].fill(0.0);
-        return Ok(PulseTrain::off(layout.len(), dt_s));
-    }
-    let mut wrench_b = [0.0; 6];
-    wrench_b.copy_from_slice(&out.tau[..6]);
-    let allocation = allocate(layout, &wrench_b, AxisMask::ALL)?;
-    let train = modulator.modulate(layout, &allocation.thrust_n[..layout.len()])?;
-    let miss = allocation.wrench_b.iter().zip(&wrench_b).map(|(a, w)| (a - w) * (a - w)).sum::<f64>().sqrt();
-    let size = wrench_b.iter().map(|w| w * w).sum::<f64>().sqrt();
-    out.saturated |= miss > 1e-3 * (1.0 + size);
-    out.tau[..6].fill(0.0);
-    for (thruster, &on) in layout.thrusters().iter().zip(&train.on_time_s) {
-        for (x, f) in out.tau[..6].iter_mut().zip(thruster.firing_wrench_b()) {
-            *x += f * on / dt_s;
+        if let Some(m) = modulator {
+            m.reset();
         }
+        act.pulses = layout.map(|l| PulseTrain::off(l.len(), dt_s));
+        out.tau[..6].fill(0.0);
+        return Ok(act);
     }
-    Ok(train)
+    let force = Vector3::new(out.tau[0], out.tau[1], out.tau[2]);
+    let moment = Vector3::new(out.tau[3], out.tau[4], out.tau[5]);
+    let (mut thruster_moment, mut wheel_moment) = (moment, Vector3::zeros());
+    if let Some(wheels) = mission.wheels() {
+        let h = wheels.momentum_b(v_plant)?;
+        let gyroscopic = (Vector3::new(v_plant[3], v_plant[4], v_plant[5]) + frame_rate_b).cross(&h);
+        let dump = match (mission.scenario.actuators.momentum_dump(), layout) {
+            (Some(d), Some(_)) if h.norm() > d.threshold_nms => -h * d.gain_per_s,
+            _ => Vector3::zeros(),
+        };
+        let allocation = wheels.allocate(v_plant, &(moment + gyroscopic - dump))?;
+        act.wheel_command_nm = allocation.command_nm;
+        act.wheels_limited = allocation.limited;
+        wheel_moment = allocation.moment_b - gyroscopic;
+        thruster_moment = moment - wheel_moment;
+    }
+    out.tau[..6].fill(0.0);
+    match (layout, modulator) {
+        (Some(layout), Some(modulator)) => {
+            let wrench_b = [force.x, force.y, force.z, thruster_moment.x, thruster_moment.y, thruster_moment.z];
+            let allocation = allocate(layout, &wrench_b, AxisMask::ALL)?;
+            let train = modulator.modulate(layout, &allocation.thrust_n[..layout.len()])?;
+            let miss = allocation.wrench_b.iter().zip(&wrench_b).map(|(a, w)| (a - w) * (a - w)).sum::<f64>().sqrt();
+            let size = wrench_b.iter().map(|w| w * w).sum::<f64>().sqrt();
+            out.saturated |= miss > 1e-3 * (1.0 + size);
+            for (thruster, &on) in layout.thrusters().iter().zip(&train.on_time_s) {
+                for (x, f) in out.tau[..6].iter_mut().zip(thruster.firing_wrench_b()) {
+                    *x += f * on / dt_s;
+                }
+            }
+            act.pulses = Some(train);
+        }
+        // Wheels only: the base force is not produced, the translation is free.
+        _ => out.saturated |= act.wheels_limited,
+    }
+    for (x, w) in out.tau[3..6].iter_mut().zip(wheel_moment.iter()) {
+        *x += w;
+    }
+    Ok(act)
 }
 
 /// The base pose in `q`.
@@ -238,8 +284,9 @@ impl MissionRun {
         let dt = mission.scenario.simulation.dt;
         let steps = super::limits::step_count(&mission.scenario)?;
         let environment = mission.environment().copied();
-        let mut sim = Simulator::new(model.clone(), environment, dt)?;
-        sim.reset(mission.initial_configuration(), &vec![0.0; model.nv()], 0.0)?;
+        let plant = mission.plant_model();
+        let mut sim = Simulator::new(plant.clone(), environment, dt)?;
+        sim.reset(&mission.plant_initial_configuration(), &vec![0.0; plant.nv()], 0.0)?;
         let q0 = mission.initial_configuration();
         let joints0 = (0..model.n_joints()).map(|k| joint_angle(model, q0, k)).collect();
         let mut data = Box::new(Data::new());
@@ -296,14 +343,25 @@ impl MissionRun {
         self.sim.t()
     }
 
-    /// Current configuration (LVLH relative to the target with an environment).
+    /// Current configuration of the robot (LVLH relative to the target with an environment;
+    /// the wheels' angles are not in it).
     pub fn q(&self) -> &[f64] {
-        self.sim.q()
+        &self.sim.q()[..self.robot_model().nq()]
     }
 
-    /// Current velocity.
+    /// Current velocity of the robot (the wheel speeds are [`MissionRun::wheel_speeds_radps`]).
     pub fn v(&self) -> &[f64] {
-        self.sim.v()
+        &self.sim.v()[..self.robot_model().nv()]
+    }
+
+    /// Current speeds of the reaction wheels relative to the base (rad/s; empty without).
+    pub fn wheel_speeds_radps(&self) -> &[f64] {
+        &self.sim.v()[self.robot_model().nv()..]
+    }
+
+    /// The robot the controller sees (the servicer, or the stack once captured; wheels locked).
+    fn robot_model(&self) -> &Model {
+        self.stack.as_deref().unwrap_or(self.mission.model())
     }
 
     /// Whether the run is over: the last step was evaluated, or the state became non-finite.
@@ -340,7 +398,17 @@ impl MissionRun {
             return Err(MissionError::StateBetweenSteps);
         }
         let clock = self.sim.clock();
-        Ok(self.sim.restore(q, v, clock)?)
+        // The wheels keep their state.
+        let (mut q_plant, mut v_plant) = (self.sim.q().to_vec(), self.sim.v().to_vec());
+        let (nq, nv) = (self.robot_model().nq(), self.robot_model().nv());
+        if q.len() != nq || v.len() != nv {
+            return Err(
+                crate::core::Error::WrongLength { what: "q, v", expected: nq + nv, got: q.len() + v.len() }.into()
+            );
+        }
+        q_plant[..nq].copy_from_slice(q);
+        v_plant[..nv].copy_from_slice(v);
+        Ok(self.sim.restore(&q_plant, &v_plant, clock)?)
     }
 
     /// Evaluates the controller at the current state, records the step in the metrics and
@@ -353,7 +421,8 @@ impl MissionRun {
         let model = self.stack.as_deref().unwrap_or(mission.model());
         let dt = mission.scenario.simulation.dt;
         let t = self.sim.t();
-        let (q, v) = (self.sim.q(), self.sim.v());
+        let (q, v) = (&self.sim.q()[..model.nq()], &self.sim.v()[..model.nv()]);
+        let v_plant = self.sim.v();
         let now = mission.mode_at(t, self.mode_override);
         if now != self.mode {
             self.mode = now;
@@ -401,10 +470,6 @@ impl MissionRun {
         if let Some(h) = hook {
             h(t, q, v, &mut out.tau[..model.nv()]).map_err(|source| MissionError::Hook { t_s: t, source })?;
         }
-        let pulses = match (mission.thrusters(), self.modulator.as_mut()) {
-            (Some(layout), Some(modulator)) => Some(fire(layout, modulator, &mut out, dt, law.drives_base(t))?),
-            _ => None,
-        };
         // The arm's reaction on the base, from the RNEA of the accelerations the command makes,
         // with the environment's action at this state (the controller's when it evaluated it).
         let mut accel = data.ddq;
@@ -428,8 +493,16 @@ impl MissionRun {
             let body = frame.ok_or(crate::core::Error::UnknownFrame { index: mission.end_effector() })?.body;
             forces.fext.add_in_reference_frame(model, data, body, &w.point_t, &-w.force_t, &-w.torque_t)?;
         }
+        // The actuators' answer to the command (with an actuator layout).
+        let actuation = if mission.thrusters().is_some() || mission.wheels().is_some() {
+            let frame_rate_b = data.placements[0].rotation.transpose() * forces.root.velocity.angular;
+            let driven = law.drives_base(t);
+            Some(actuate(mission, self.modulator.as_mut(), &mut out, (v_plant, frame_rate_b), driven)?)
+        } else {
+            None
+        };
         let (root, fext) = (&forces.root, &forces.fext);
-        if out.saturated || hooked || grasp_now.is_some() || pulses.is_some() {
+        if out.saturated || hooked || grasp_now.is_some() || actuation.is_some() {
             // A limited or changed command, thrusters, or a grasp the law does not see: the
             // accelerations the command makes, not the ones asked for.
             aba(model, data, q, v, &out.tau[..model.nv()], root, Some(fext))?;
@@ -453,7 +526,11 @@ impl MissionRun {
         self.metrics.add(t, dt, q, &out, ee, grasp, reference.as_ref(), reaction, after_reach, last)?;
         // The propellant the step burns: its thrusters' firings, or the ideal force's impulse.
         let step_dt = if last { 0.0 } else { dt };
-        let propellant_kg = match (mission.thrusters(), &pulses) {
+        if let (Some(_), Some(a)) = (mission.wheels(), &actuation) {
+            self.metrics.add_wheels(&v_plant[model.nv()..], a.wheels_limited, step_dt);
+        }
+        let pulses = actuation.as_ref().and_then(|a| a.pulses.as_ref());
+        let propellant_kg = match (mission.thrusters(), pulses) {
             (Some(layout), Some(train)) if !last => {
                 self.metrics.add_firings(train, layout);
                 train.propellant_kg(layout)
@@ -480,6 +557,7 @@ impl MissionRun {
         if last {
             self.stop = Some(Stop::Duration);
         }
+        let (nq, nv) = (model.nq(), model.nv());
         let e = self.evaluation.insert(Evaluation {
             law,
             target,
@@ -488,13 +566,13 @@ impl MissionRun {
             grasp_point_t,
             arm_reaction_b,
             grasp_wrench: grasp_now,
-            pulses,
+            actuation,
             first_stage,
         });
         Ok(StepSample {
             t,
-            q: self.sim.q(),
-            v: self.sim.v(),
+            q: &self.sim.q()[..nq],
+            v: &self.sim.v()[..nv],
             control: &e.out,
             mode: e.law.mode_name(),
             end_effector_t: e.end_effector_t,
@@ -531,41 +609,53 @@ impl MissionRun {
             return Err(MissionError::NotEvaluated);
         };
         let model = self.stack.as_deref().unwrap_or(self.mission.model());
+        let (nq, nv) = (model.nq(), model.nv());
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
         let control_data = &mut self.control_data;
         let (clock, t) = (self.sim.clock(), self.sim.t());
-        // The state before the step, on the stack (no allocation per step).
+        // The state before the step (the plant's: wheels last), on the stack (no allocation
+        // per step).
         let (mut q0_buf, mut v0_buf) = ([0.0; MAX_NQ], [0.0; MAX_NV]);
-        let (q0, v0) = (&mut q0_buf[..model.nq()], &mut v0_buf[..model.nv()]);
+        let (q0, v0) = (&mut q0_buf[..self.sim.q().len()], &mut v0_buf[..self.sim.v().len()]);
         q0.copy_from_slice(self.sim.q());
         v0.copy_from_slice(self.sim.v());
         // The first stage at the evaluated state takes the evaluation (none with a hook).
         let (t0, mut first_stage) = (t, e.first_stage.filter(|_| hook.is_none()));
         let (q_step, v_step) = (&*q0, &*v0);
-        // With thrusters the base takes their firings, not the law's base wrench.
-        let thrusters = self.mission.thrusters().zip(e.pulses.as_ref());
-        let thrust_only = thrusters.is_some();
-        // The law hands each stage the environment's action it evaluated (docs/performance.md).
-        let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| {
-            if let Some(s) = first_stage.take().filter(|_| t == t0 && q == q_step && v == v_step) {
-                tau.copy_from_slice(&s.tau[..tau.len()]);
-                *forces = s.forces;
-                if thrust_only {
-                    tau[..6].fill(0.0);
-                }
-                return Ok(s.shared);
-            }
-            let (out, shared) = e.law.compute(model, control_data, provider, t, q, v, zero, forces)?;
-            tau.copy_from_slice(&out.tau[..tau.len()]);
-            let result = match hook.as_mut() {
-                Some(h) => h(t, q, v, tau).map(|()| shared),
-                None => Ok(shared),
-            };
-            if thrust_only {
+        // With actuators the base takes their action, not the law's base wrench: the thrusters'
+        // firings and the wheels' motor torques, held over the step (their friction at each
+        // stage's wheel speeds).
+        let thrusters = self.mission.thrusters().zip(e.actuation.as_ref().and_then(|a| a.pulses.as_ref()));
+        let actuated = e.actuation.is_some();
+        let wheels = self.mission.wheels().zip(e.actuation.as_ref().map(|a| a.wheel_command_nm));
+        let actuators = |v: &[f64], tau: &mut [f64]| -> Result<(), crate::core::Error> {
+            if actuated {
                 tau[..6].fill(0.0);
             }
-            result
+            if let Some((set, command)) = &wheels {
+                set.apply(v, &command[..set.len()], tau)?;
+            }
+            Ok(())
+        };
+        // The law hands each stage the environment's action it evaluated (docs/performance.md);
+        // not with wheels, whose rotors the law's robot does not hold.
+        let share = wheels.is_none();
+        let mut law = |t: f64, q: &[f64], v: &[f64], tau: &mut [f64], forces: &mut StageForces| {
+            if let Some(s) = first_stage.take().filter(|_| t == t0 && q == q_step && v == v_step) {
+                tau[..nv].copy_from_slice(&s.tau[..nv]);
+                *forces = s.forces;
+                actuators(v, tau)?;
+                return Ok(s.shared && share);
+            }
+            let (q_robot, v_robot) = (&q[..nq], &v[..nv]);
+            let (out, shared) = e.law.compute(model, control_data, provider, t, q_robot, v_robot, zero, forces)?;
+            tau[..nv].copy_from_slice(&out.tau[..nv]);
+            if let Some(h) = hook.as_mut() {
+                h(t, q_robot, v_robot, &mut tau[..nv])?;
+            }
+            actuators(v, tau)?;
+            Ok(shared && share)
         };
         let compliant = self.capture.as_ref().is_some_and(Capture::is_compliant);
         let rigidified = match self.capture.as_mut().filter(|_| compliant) {

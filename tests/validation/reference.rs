@@ -5,8 +5,8 @@ use std::collections::BTreeSet;
 
 use cfsr::core::control::OperationMode;
 use cfsr::mission::{
-    scenario_reference_markdown, BodyOverride, DragSpec, ModeSwitch, Scenario, SrpSpec, TargetDynamics, ThrusterSpec,
-    FIELDS,
+    scenario_reference_markdown, BodyOverride, DragSpec, ModeSwitch, ReactionWheelSpec, Scenario, SrpSpec,
+    TargetDynamics, ThrusterSpec, FIELDS,
 };
 
 /// `robot.bodies.NAME.LEAF` as the key table writes it, `robot.bodies.<name>.LEAF`.
@@ -84,6 +84,15 @@ fn every_field_of_the_scenario_types_has_exactly_one_descriptor() {
         magnitude_error: 0.0,
         misalignment: [0.0; 3],
     });
+    s.actuators.reaction_wheel.push(ReactionWheelSpec {
+        axis: [0.0, 0.0, 1.0],
+        inertia: 0.1,
+        max_torque: 0.1,
+        max_speed: 100.0,
+        viscous_friction: 0.0,
+        coulomb_friction: 0.0,
+    });
+    s.actuators.dump_threshold_nms = Some(1.0);
     let table: toml::Table = toml::from_str(&s.to_toml()).unwrap();
     let mut serialised = BTreeSet::new();
     leaf_keys("", &table, &mut serialised);

@@ -24,6 +24,12 @@ fn document(field: &Field, value: &str) -> String {
                 // Valid values of the entry's other required keys.
                 let required: &[(&str, &str)] = match list {
                     "switches" => &[("t", "1.0"), ("mode", "\"free_floating\"")],
+                    "reaction_wheel" => &[
+                        ("axis", "[0.0, 0.0, 1.0]"),
+                        ("inertia", "0.1"),
+                        ("max_torque", "0.1"),
+                        ("max_speed", "100.0"),
+                    ],
                     _ => &[("position", "[0.0, 0.0, 0.0]"), ("direction", "[1.0, 0.0, 0.0]"), ("max_thrust", "1.0")],
                 };
                 let partners: String =

@@ -62,22 +62,22 @@ pub enum ActuatorModel {
     /// The commanded base wrench itself, its force and moment clipped by `limits.base_force`
     /// and `limits.base_torque`.
     Ideal,
-    /// The `[[actuators.thruster]]` layout: allocated, pulse-width modulated and integrated
-    /// over each firing.
-    Thrusters,
+    /// The `[[actuators.thruster]]` and `[[actuators.reaction_wheel]]` layout: the wheels make
+    /// the moment, the thrusters the force (and the moment the wheels cannot).
+    Layout,
 }
 
 impl ActuatorModel {
     /// Every variant, in the order of [`ActuatorModel::NAMES`].
-    pub const ALL: [ActuatorModel; 2] = [ActuatorModel::Ideal, ActuatorModel::Thrusters];
-    /// The accepted names: `"ideal"`, `"thrusters"`.
-    pub const NAMES: [&'static str; 2] = ["ideal", "thrusters"];
+    pub const ALL: [ActuatorModel; 2] = [ActuatorModel::Ideal, ActuatorModel::Layout];
+    /// The accepted names: `"ideal"`, `"layout"`.
+    pub const NAMES: [&'static str; 2] = ["ideal", "layout"];
 
     /// Snake-case name, as used in scenario files.
     pub fn name(self) -> &'static str {
         match self {
             ActuatorModel::Ideal => "ideal",
-            ActuatorModel::Thrusters => "thrusters",
+            ActuatorModel::Layout => "layout",
         }
     }
 }

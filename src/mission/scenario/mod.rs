@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::core::control::OperationMode;
 
-pub use actuators::{ActuatorsSpec, ThrusterSpec};
+pub use actuators::{ActuatorsSpec, MomentumDump, ReactionWheelSpec, ThrusterSpec};
 pub use bodies::{apply_body_overrides, BodyOverride, BASE_BODY_ALIAS};
 pub use choices::{ActuatorModel, ArmTaskKind, TargetDynamics};
 pub use environment::{DragSpec, EnvironmentSpec, SrpSpec};

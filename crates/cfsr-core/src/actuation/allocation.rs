@@ -55,16 +55,40 @@ enum Bound {
 /// The bounded allocation of `wrench_b` (N; N m about the base origin, base axes) to the
 /// thrusters of `layout`, matching the axes of `axes` (see the module docs).
 pub fn allocate(layout: &ThrusterLayout, wrench_b: &[f64; 6], axes: AxisMask) -> Result<Allocation> {
-    if let Some(index) = wrench_b.iter().position(|x| !x.is_finite()) {
-        return Err(Error::NonFinite { what: "wrench_b", index });
-    }
     let thrusters = layout.thrusters();
-    let n = thrusters.len();
     let mut columns = [[0.0; 6]; MAX_THRUSTERS];
     let mut upper = [0.0; MAX_THRUSTERS];
     for (j, t) in thrusters.iter().enumerate() {
         columns[j] = t.nominal_wrench_per_newton_b();
         upper[j] = t.max_thrust_n;
+    }
+    let actuators = Actuators { columns, lower: [0.0; MAX_THRUSTERS], upper, len: thrusters.len() };
+    bounded_least_squares(&actuators, wrench_b, axes)
+}
+
+/// Actuators for [`bounded_least_squares`]: the first `len` columns of `B` (each one's wrench
+/// per unit input) and bounds `lower ≤ u ≤ upper` (finite, `lower ≤ upper`).
+pub(crate) struct Actuators {
+    pub(crate) columns: [[f64; 6]; MAX_THRUSTERS],
+    pub(crate) lower: [f64; MAX_THRUSTERS],
+    pub(crate) upper: [f64; MAX_THRUSTERS],
+    pub(crate) len: usize,
+}
+
+/// `min_u ½ ‖S (B u − w)‖² + ½ ε ‖u‖²` subject to `lower ≤ u ≤ upper`: the module docs'
+/// problem for any actuators (the result's `thrust_n` holds the inputs, in their units).
+pub(crate) fn bounded_least_squares(actuators: &Actuators, wrench_b: &[f64; 6], axes: AxisMask) -> Result<Allocation> {
+    if let Some(index) = wrench_b.iter().position(|x| !x.is_finite()) {
+        return Err(Error::NonFinite { what: "wrench_b", index });
+    }
+    let Actuators { columns, lower, upper, len: n } = *actuators;
+    if n > MAX_THRUSTERS {
+        return Err(Error::CapacityExceeded { what: "allocated actuators", max: MAX_THRUSTERS });
+    }
+    for i in 0..n {
+        if !(lower[i].is_finite() && upper[i].is_finite() && lower[i] <= upper[i]) {
+            return Err(Error::NonFinite { what: "allocation bounds", index: i });
+        }
     }
     // Normal equations of the selected rows: H = Bᵀ S B + ε I, g = −Bᵀ S w.
     let mut h = [[0.0; MAX_THRUSTERS]; MAX_THRUSTERS];
@@ -82,12 +106,23 @@ pub fn allocate(layout: &ThrusterLayout, wrench_b: &[f64; 6], axes: AxisMask) ->
         row[i] += epsilon;
     }
     // Scale of the gradient, for the optimality tolerance.
-    let scale =
-        (0..n).map(|i| g[i].abs() + (0..n).map(|j| h[i][j].abs() * upper[j]).sum::<f64>()).fold(0.0f64, f64::max);
+    let scale = (0..n)
+        .map(|i| g[i].abs() + (0..n).map(|j| h[i][j].abs() * upper[j].abs().max(lower[j].abs())).sum::<f64>())
+        .fold(0.0f64, f64::max);
     let tolerance = 1e-12 * scale;
 
+    // Start at the inputs nearest zero: on a bound, or free between them.
     let mut u = [0.0; MAX_THRUSTERS];
     let mut bound = [Bound::Lower; MAX_THRUSTERS];
+    for i in 0..n {
+        if lower[i] < 0.0 && upper[i] > 0.0 {
+            bound[i] = Bound::Free;
+        } else if lower[i] >= 0.0 {
+            u[i] = lower[i];
+        } else {
+            (u[i], bound[i]) = (upper[i], Bound::Upper);
+        }
+    }
     let mut out = Allocation { thrust_n: [0.0; MAX_THRUSTERS], wrench_b: [0.0; 6], iterations: 0, converged: false };
     for iteration in 1..=6 * n + 12 {
         out.iterations = iteration;
@@ -96,8 +131,8 @@ pub fn allocate(layout: &ThrusterLayout, wrench_b: &[f64; 6], axes: AxisMask) ->
         // The largest step toward the free minimizer that keeps every free thrust in bounds.
         let (mut alpha, mut blocking) = (1.0, None);
         for i in (0..n).filter(|&i| bound[i] == Bound::Free) {
-            let limit = if z[i] < 0.0 {
-                Some(((0.0 - u[i]) / (z[i] - u[i]), Bound::Lower))
+            let limit = if z[i] < lower[i] {
+                Some(((lower[i] - u[i]) / (z[i] - u[i]), Bound::Lower))
             } else if z[i] > upper[i] {
                 Some(((upper[i] - u[i]) / (z[i] - u[i]), Bound::Upper))
             } else {
@@ -112,7 +147,7 @@ pub fn allocate(layout: &ThrusterLayout, wrench_b: &[f64; 6], axes: AxisMask) ->
         }
         if let Some((i, side)) = blocking {
             bound[i] = side;
-            u[i] = if side == Bound::Lower { 0.0 } else { upper[i] };
+            u[i] = if side == Bound::Lower { lower[i] } else { upper[i] };
             continue;
         }
         // At the minimizer of the free set: release the bound thrust whose multiplier has the
@@ -139,7 +174,7 @@ pub fn allocate(layout: &ThrusterLayout, wrench_b: &[f64; 6], axes: AxisMask) ->
         }
     }
     for (j, column) in columns.iter().enumerate().take(n) {
-        out.thrust_n[j] = u[j].clamp(0.0, upper[j]);
+        out.thrust_n[j] = u[j].max(lower[j]).min(upper[j]);
         for (k, w) in out.wrench_b.iter_mut().enumerate() {
             *w += column[k] * out.thrust_n[j];
         }

@@ -24,7 +24,7 @@ pub use pulse::{PulseModulator, PulseTrain};
 pub use pulsed_step::rk4_pulsed_period;
 pub use saturation::clamp_norm;
 pub use thruster::{Thruster, ThrusterLayout};
-pub use wheel::{add_reaction_wheels, ReactionWheel, WheelSet, MAX_WHEELS, ROTOR_MASS_FRACTION};
+pub use wheel::{add_reaction_wheels, ReactionWheel, WheelAllocation, WheelSet, MAX_WHEELS, ROTOR_MASS_FRACTION};
 
 /// Largest number of thrusters of a [`ThrusterLayout`].
 pub const MAX_THRUSTERS: usize = 24;

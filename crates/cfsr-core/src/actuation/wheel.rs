@@ -13,6 +13,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::allocation::{bounded_least_squares, Actuators, AxisMask};
 use crate::{Body, Error, Joint, JointKind, JointLimits, Model, Name, Result, MAX_JOINTS};
 
 /// Largest number of reaction wheels of a [`WheelSet`].
@@ -181,6 +182,45 @@ impl WheelSet {
             *x = torque - w.friction_nm(s);
         }
         Ok(limited)
+    }
+}
+
+/// The wheels' answer to a commanded base moment ([`WheelSet::allocate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelAllocation {
+    /// Motor torque command of each wheel (N m), first `n` entries.
+    pub command_nm: [f64; MAX_WHEELS],
+    /// Their reaction on the base, `−Σ u a` (N m, base axes).
+    pub moment_b: Vector3<f64>,
+    /// Whether the limits kept the wheels from the moment asked for (beyond 10⁻⁶ relative).
+    pub limited: bool,
+}
+
+impl WheelSet {
+    /// The motor torques whose reaction on the base `−Σ u_k a_k` best matches `moment_b` (N m,
+    /// base axes): the bounded least squares of docs/actuators.md#allocation, each `u_k` within
+    /// `±max_torque` and, for a wheel at its speed limit in `v`, of the sign that slows it.
+    pub fn allocate(&self, v: &[f64], moment_b: &Vector3<f64>) -> Result<WheelAllocation> {
+        let speeds = self.speeds_radps(v)?;
+        let mut actuators = Actuators {
+            columns: [[0.0; 6]; super::MAX_THRUSTERS],
+            lower: [0.0; super::MAX_THRUSTERS],
+            upper: [0.0; super::MAX_THRUSTERS],
+            len: self.len,
+        };
+        for (k, (w, &speed)) in self.wheels().iter().zip(speeds).enumerate() {
+            let a = w.axis_b.normalize();
+            actuators.columns[k] = [0.0, 0.0, 0.0, -a.x, -a.y, -a.z];
+            actuators.lower[k] = if speed <= -w.max_speed_radps { 0.0 } else { -w.max_torque_nm };
+            actuators.upper[k] = if speed >= w.max_speed_radps { 0.0 } else { w.max_torque_nm };
+        }
+        let target = [0.0, 0.0, 0.0, moment_b.x, moment_b.y, moment_b.z];
+        let solution = bounded_least_squares(&actuators, &target, AxisMask::MOMENT)?;
+        let mut out = WheelAllocation { command_nm: [0.0; MAX_WHEELS], moment_b: Vector3::zeros(), limited: false };
+        out.command_nm[..self.len].copy_from_slice(&solution.thrust_n[..self.len]);
+        out.moment_b = Vector3::new(solution.wrench_b[3], solution.wrench_b[4], solution.wrench_b[5]);
+        out.limited = (out.moment_b - moment_b).norm() > 1e-6 * (1.0 + moment_b.norm());
+        Ok(out)
     }
 }
 
