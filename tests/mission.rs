@@ -51,20 +51,35 @@ fn mode_comparison_free_floating_uses_no_thrust_and_drifts_free_flying_holds() {
 }
 
 #[test]
-fn mode_switch_to_free_floating_stops_the_thrusters() {
+fn mode_switch_to_free_floating_hands_over_smoothly_then_stops_the_thrusters() {
     let mut s = Scenario::default_capture();
     s.simulation.duration = 20.0;
+    s.simulation.log_every = 1;
     s.mode.switches.push(cfsr::mission::ModeSwitch { t: 10.0, mode: OperationMode::FreeFloating });
-    let mission = Mission::new(&s).unwrap();
-    let mut forces = Vec::new();
-    mission
-        .run(None, &mut |x| {
-            forces.push((x.t, x.mode, x.control.tau[..6].iter().map(|f| f.abs()).fold(0.0, f64::max)));
-            Ok(())
-        })
-        .unwrap();
-    assert!(forces.iter().filter(|(t, _, _)| *t < 10.0).any(|(_, _, f)| *f > 0.0));
-    assert!(forces.iter().filter(|(t, _, _)| *t >= 10.0).all(|(_, m, f)| *m == "free_floating" && *f == 0.0));
+    let wrenches = |s: &Scenario| {
+        let mut out = Vec::new();
+        Mission::new(s)
+            .unwrap()
+            .run(None, &mut |x| {
+                out.push((x.t, x.mode, x.control.tau[..6].iter().map(|f| f.abs()).fold(0.0, f64::max)));
+                Ok(())
+            })
+            .unwrap();
+        out
+    };
+    // Over `mode.handover_time_s` (5 s) the base wrench blends to zero with the minimum-jerk
+    // weight: no step at the switch, zero from the end of the handover on.
+    let blended = wrenches(&s);
+    assert!(blended.iter().filter(|(t, _, _)| *t < 10.0).any(|(_, _, f)| *f > 0.0));
+    let switch = blended.iter().position(|(t, _, _)| *t >= 10.0).unwrap();
+    let (before, at_switch) = (blended[switch - 1].2, blended[switch].2);
+    assert!(at_switch > 0.0 && (at_switch - before).abs() < 0.05 * before, "{before} → {at_switch}");
+    assert!(blended.iter().filter(|(t, _, _)| *t >= 10.0).all(|(_, m, _)| *m == "free_floating"));
+    assert!(blended.iter().filter(|(t, _, _)| *t >= 15.0).all(|(_, _, f)| *f == 0.0));
+    // Without a handover the thrusters stop at the switch.
+    s.mode.handover_time_s = 0.0;
+    let sudden = wrenches(&s);
+    assert!(sudden.iter().filter(|(t, _, _)| *t >= 10.0).all(|(_, m, f)| *m == "free_floating" && *f == 0.0));
 }
 
 #[test]
@@ -206,17 +221,28 @@ fn a_live_run_steps_switches_mode_and_ends_like_the_batch_run() {
     }
     assert_eq!(run.step_index(), run.steps());
     assert_eq!(run.finish().0, fly(&s, Some(OperationMode::FreeFloating)));
-    // Switched live at step 500 (t = 10 s): from then on the base wrench is zero.
+    // Switched live at step 500 (t = 10 s): the base wrench hands over to zero over
+    // `mode.handover_time_s` from the one before (no step), and is zero after it.
     let mut run = MissionRun::new(mission, None).unwrap();
     for _ in 0..500 {
         run.evaluate(None).unwrap();
         run.advance(None).unwrap();
     }
-    assert!(run.evaluate(None).unwrap().control.tau[..6].iter().any(|f| f.abs() > 1e-6));
+    let largest = |tau: &[f64]| tau[..6].iter().map(|f| f.abs()).fold(0.0, f64::max);
+    let before = largest(&run.evaluate(None).unwrap().control.tau);
+    assert!(before > 1e-6);
     run.advance(None).unwrap();
     run.set_mode(Some(OperationMode::FreeFloating));
     let sample = run.evaluate(None).unwrap();
-    assert_eq!((sample.mode, sample.control.tau[..6].iter().all(|f| *f == 0.0)), ("free_floating", true));
+    let at_switch = largest(&sample.control.tau);
+    assert_eq!(sample.mode, "free_floating");
+    assert!((at_switch - before).abs() < 0.05 * before, "{before} → {at_switch}");
+    let mut last = at_switch;
+    for _ in 0..(s.mode.handover_time_s / s.simulation.dt).round() as usize {
+        run.advance(None).unwrap();
+        last = largest(&run.evaluate(None).unwrap().control.tau);
+    }
+    assert_eq!(last, 0.0, "the base wrench after the handover");
     let unknown = "drifting".parse::<OperationMode>().unwrap_err().to_string();
     assert_eq!(
         unknown,
@@ -397,4 +423,29 @@ fn actuator_errors_name_the_key() {
         let e = e.expect_err(key);
         assert_eq!(e.key(), Some(key), "{e}");
     }
+}
+
+#[test]
+fn the_reach_starts_without_a_step_in_the_base_wrench() {
+    // The reach starts (t = 70 s) from the end effector as the base carries it, and the command
+    // hands over from the approach law over `mode.handover_time_s`: the base force and moment
+    // change by a small amount per step there and stay off their 20 N / 5 N m limits.
+    let mut s = Scenario::default();
+    (s.simulation.duration, s.simulation.log_every) = (80.0, 1);
+    let mut wrenches = Vec::new();
+    Mission::new(&s)
+        .unwrap()
+        .run(None, &mut |x| {
+            let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+            wrenches.push((x.t, norm(&x.control.tau[..3]), norm(&x.control.tau[3..6])));
+            Ok(())
+        })
+        .unwrap();
+    let window: Vec<_> = wrenches.iter().filter(|(t, _, _)| (69.0..80.0).contains(t)).collect();
+    let jump_f = window.windows(2).map(|w| (w[1].1 - w[0].1).abs()).fold(0.0, f64::max);
+    let jump_m = window.windows(2).map(|w| (w[1].2 - w[0].2).abs()).fold(0.0, f64::max);
+    let (peak_f, peak_m) = window.iter().fold((0.0f64, 0.0f64), |(f, m), w| (f.max(w.1), m.max(w.2)));
+    eprintln!("reach start: peak {peak_f:.2} N / {peak_m:.2} N m, largest step {jump_f:.3} N / {jump_m:.3} N m");
+    assert!(peak_f < 15.0 && peak_m < 3.0, "{peak_f} N, {peak_m} N m");
+    assert!(jump_f < 1.0 && jump_m < 0.2, "{jump_f} N, {jump_m} N m per step");
 }

@@ -7,8 +7,8 @@ use super::{ArmTaskKind, MissionError, Scenario, ScenarioError, TargetDynamics};
 use crate::core::{
     actuation::{ThrusterLayout, WheelSet},
     control::{
-        ArmTask, BaseTrajectory, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits, OperationMode, Pd,
-        Pose, TumblingTarget,
+        ApproachStart, ArmTask, BaseTrajectory, Controller, Gains, GraspTask, IkWeights, JointTrajectory, Limits,
+        OperationMode, Pd, Pose, TumblingTarget,
     },
     kinematics::forward_kinematics,
     orbit::{Environment, KeplerianElements, TargetOrbit, EARTH_MU, EARTH_RADIUS},
@@ -176,7 +176,7 @@ impl Mission {
         t: f64,
         mode: OperationMode,
         hold: Pose,
-        reach_from: Vector3<f64>,
+        reach_from: ApproachStart,
         joints0: &[f64],
         target: &TumblingTarget,
     ) -> Result<Controller, crate::core::Error> {
@@ -186,7 +186,7 @@ impl Mission {
             ArmTaskKind::Grasp if t >= arm_start => ArmTask::Grasp(GraspTask {
                 target: *target,
                 frame: self.end_effector,
-                approach_from_t: reach_from,
+                approach_from: reach_from,
                 approach_start: arm_start,
                 approach_end: s.arm.reach_end,
             }),

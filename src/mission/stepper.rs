@@ -10,8 +10,8 @@ use super::{ArmTaskKind, Metrics, Mission, MissionError, Series, Summary};
 use crate::core::{
     actuation::{allocate, AxisMask, PulseModulator, PulseTrain, MAX_WHEELS},
     control::{
-        joint_angle, ArmTask, BaseReference, ControlOutput, Controller, Detumble, JointTrajectory, OperationMode, Pd,
-        Pose,
+        joint_angle, min_jerk, ApproachStart, ArmTask, BaseReference, ControlOutput, Controller, Detumble,
+        JointTrajectory, OperationMode, Pd, Pose,
     },
     dynamics::{aba, arm_reaction_on_base, ExternalForces, RootMotion},
     integrate::{ForceProvider, StageForces},
@@ -57,11 +57,20 @@ pub struct StepSample<'a> {
     pub data: &'a Data,
 }
 
-/// The control law of a step: the mission's controller, or the detumble once captured.
+/// The control law of a step: the mission's controller, a handover between two of them, or
+/// the detumble once captured.
 #[derive(Clone, Copy)]
 #[allow(clippy::large_enum_variant)]
 enum Law {
     Mission(Controller),
+    /// The command blends from `from` to `to` over `[t0_s, t1_s]` with the minimum-jerk weight
+    /// (docs/missions.md#handovers): continuous in acceleration at both ends.
+    Handover {
+        from: Controller,
+        to: Controller,
+        t0_s: f64,
+        t1_s: f64,
+    },
     Detumble(Detumble),
 }
 
@@ -82,14 +91,30 @@ impl Law {
     ) -> Result<(ControlOutput, bool), crate::core::Error> {
         match self {
             Law::Mission(c) => Ok((c.compute_sharing(model, data, provider, t, q, v, zero, forces)?, true)),
+            Law::Handover { from, to, t0_s, t1_s } => {
+                let before = from.compute_sharing(model, data, provider, t, q, v, zero, forces)?;
+                let mut after = to.compute_sharing(model, data, provider, t, q, v, zero, forces)?;
+                let (s, _, _) = min_jerk(t, *t0_s, *t1_s);
+                for (x, b) in after.tau.iter_mut().zip(before.tau).take(model.nv()) {
+                    *x = b + s * (*x - b);
+                }
+                after.saturated |= before.saturated;
+                Ok((after, true))
+            }
             Law::Detumble(d) => Ok((d.compute(model, data, provider, t, q, v)?, false)),
         }
+    }
+
+    /// Whether the command is a blend of two laws (the accelerations it makes are then not
+    /// either law's).
+    fn is_handover(&self) -> bool {
+        matches!(self, Law::Handover { .. })
     }
 
     /// Name of the mode in force.
     fn mode_name(&self) -> &'static str {
         match self {
-            Law::Mission(c) => c.mode.name(),
+            Law::Mission(c) | Law::Handover { to: c, .. } => c.mode.name(),
             Law::Detumble(_) => "controlled_floating",
         }
     }
@@ -98,6 +123,7 @@ impl Law {
     fn drives_base(&self, t: f64) -> bool {
         match self {
             Law::Mission(c) => c.base_reference(t).is_some(),
+            Law::Handover { from, to, .. } => from.base_reference(t).is_some() || to.base_reference(t).is_some(),
             Law::Detumble(_) => true,
         }
     }
@@ -105,7 +131,7 @@ impl Law {
     /// The base reference regulated to (none for the detumble, which damps rates).
     fn base_reference(&self, t: f64) -> Option<BaseReference> {
         match self {
-            Law::Mission(c) => c.base_reference(t),
+            Law::Mission(c) | Law::Handover { to: c, .. } => c.base_reference(t),
             Law::Detumble(_) => None,
         }
     }
@@ -153,7 +179,7 @@ pub struct MissionRun {
     joints0: Vec<f64>,
     mode: OperationMode,
     hold: Pose,
-    reach_from: Vector3<f64>,
+    reach_from: ApproachStart,
     reaching: bool,
     metrics: Metrics,
     step: usize,
@@ -169,6 +195,10 @@ pub struct MissionRun {
     stack: Option<Box<Model>>,
     /// The pulse-width modulator of the thruster layout (with one).
     modulator: Option<PulseModulator>,
+    /// The mission's controller of the last evaluated step, and the handover in progress
+    /// (from that law, since when).
+    last_controller: Option<Controller>,
+    handover: Option<(Controller, f64)>,
 }
 
 /// What the actuators do over one step (docs/actuators.md#missions).
@@ -290,7 +320,7 @@ impl MissionRun {
         let q0 = mission.initial_configuration();
         let joints0 = (0..model.n_joints()).map(|k| joint_angle(model, q0, k)).collect();
         let mut data = Box::new(Data::new());
-        let reach_from = mission.end_effector_position(&mut data, q0)?;
+        let reach_from = ApproachStart::Fixed(mission.end_effector_position(&mut data, q0)?);
         let mode = mission.mode_at(0.0, mode_override);
         let hold = base_pose(q0)?;
         let metrics = new_metrics(&mission, mode, steps, series);
@@ -301,6 +331,8 @@ impl MissionRun {
         };
         Ok(Self {
             modulator,
+            last_controller: None,
+            handover: None,
             capture,
             q_hold: None,
             stack: None,
@@ -424,14 +456,20 @@ impl MissionRun {
         let (q, v) = (&self.sim.q()[..model.nq()], &self.sim.v()[..model.nv()]);
         let v_plant = self.sim.v();
         let now = mission.mode_at(t, self.mode_override);
+        let mut switched = false;
         if now != self.mode {
             self.mode = now;
             self.hold = base_pose(q)?;
+            switched = true;
         }
         let arm = &mission.scenario.arm;
         if !self.reaching && arm.task == ArmTaskKind::Grasp && t >= arm.reach_start {
             self.reaching = true;
-            self.reach_from = mission.end_effector_position(&mut self.data, q)?;
+            // The reach starts from the end effector as the base carries it (the arm still).
+            let x_ee = mission.end_effector_position(&mut self.data, q)?;
+            let base = base_pose(q)?;
+            self.reach_from = ApproachStart::OnBase(base.q_tb.inverse() * (x_ee - base.r_bt_t));
+            switched = true;
         }
         if let Some(c) = self.capture.as_mut() {
             c.command_gripper(t, model, &mut self.data, (q, v), mission.end_effector())?;
@@ -457,7 +495,18 @@ impl MissionRun {
                 controller.arm = ArmTask::Joints(JointTrajectory::new(&held, &held, 0.0, 0.0)?);
                 Law::Mission(controller)
             }
-            _ => Law::Mission(controller),
+            _ => {
+                // A switch starts a handover from the law of the step before.
+                if let (true, Some(last)) = (switched, self.last_controller) {
+                    self.handover = Some((last, t));
+                }
+                self.last_controller = Some(controller);
+                let handover_s = mission.scenario.mode.handover_time_s;
+                match self.handover.filter(|&(_, t0)| t < t0 + handover_s) {
+                    Some((from, t0_s)) => Law::Handover { from, to: controller, t0_s, t1_s: t0_s + handover_s },
+                    None => Law::Mission(controller),
+                }
+            }
         };
         let provider = self.environment.as_ref().map(|e| e as &dyn ForceProvider);
         let zero = &[0.0; MAX_JOINTS][..model.n_joints()];
@@ -502,7 +551,7 @@ impl MissionRun {
             None
         };
         let (root, fext) = (&forces.root, &forces.fext);
-        if out.saturated || hooked || grasp_now.is_some() || actuation.is_some() {
+        if out.saturated || hooked || grasp_now.is_some() || actuation.is_some() || law.is_handover() {
             // A limited or changed command, thrusters, or a grasp the law does not see: the
             // accelerations the command makes, not the ones asked for.
             aba(model, data, q, v, &out.tau[..model.nv()], root, Some(fext))?;

@@ -338,6 +338,12 @@ pub const FIELDS: &[Field] = &[
         "Largest moment of the arm on the base (about the base origin) once the grasp engaged.",
     ),
     field("mode.initial", Kind::Choice(&OperationMode::NAMES), "", "Operation mode at t = 0."),
+    field(
+        "mode.handover_time_s",
+        real(Ge(0.0), Ge(MAX_TIME_S)),
+        "s",
+        "Time over which the command blends (minimum jerk) from the law before a mode switch or the reach start to the law after it; 0: at once.",
+    ),
     field("mode.switches[].t", real(Ge(0.0), Ge(MAX_TIME_S)), "s", "Time of a mode switch (switches in time order)."),
     field("mode.switches[].mode", Kind::Choice(&OperationMode::NAMES), "", "Mode from that time on."),
     field(

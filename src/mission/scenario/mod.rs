@@ -236,13 +236,16 @@ pub struct ModeSwitch {
 pub struct ModeSpec {
     /// Mode at t = 0.
     pub initial: OperationMode,
+    /// Duration (s) over which the command blends from the law before a mode switch or the
+    /// start of the reach to the law after it (docs/missions.md#handovers); 0: at once.
+    pub handover_time_s: f64,
     /// Later switches, in time order.
     pub switches: Vec<ModeSwitch>,
 }
 
 impl Default for ModeSpec {
     fn default() -> Self {
-        Self { initial: OperationMode::ControlledFloating, switches: Vec::new() }
+        Self { initial: OperationMode::ControlledFloating, handover_time_s: 5.0, switches: Vec::new() }
     }
 }
 

@@ -96,17 +96,28 @@ pub enum ArmTask {
     Grasp(GraspTask),
 }
 
-/// The end effector's task: from `approach_from_t` (T, m) it follows a minimum-jerk blend
-/// onto the moving grasp point over `[approach_start, approach_end]`, then tracks it:
-/// `x_d = (1 − s) x₀ + s g(t)`, `ẋ_d = ṡ (g − x₀) + s ġ`.
+/// Where the approach of a [`GraspTask`] starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ApproachStart {
+    /// A fixed point (m, T).
+    Fixed(Vector3<f64>),
+    /// A point fixed to the base (m, base frame), carried by the base's actual motion: the
+    /// end effector's position at the start of the reach, so that the reference starts with
+    /// the motion the end effector has with its arm still (docs/missions.md#handovers).
+    OnBase(Vector3<f64>),
+}
+
+/// The end effector's task: from its approach start `x₀` it follows a minimum-jerk blend onto
+/// the moving grasp point over `[approach_start, approach_end]`, then tracks it:
+/// `x_d = (1 − s) x₀ + s g(t)`, `ẋ_d = ṡ (g − x₀) + (1 − s) ẋ₀ + s ġ`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GraspTask {
     /// Target motion and grasp point.
     pub target: TumblingTarget,
     /// End-effector frame index.
     pub frame: usize,
-    /// Where the approach starts (T, m), usually the end effector's position then.
-    pub approach_from_t: Vector3<f64>,
+    /// Where the approach starts.
+    pub approach_from: ApproachStart,
     /// Start of the approach (s).
     pub approach_start: f64,
     /// End of the approach (s); the grasp point is tracked from then on.
@@ -114,14 +125,18 @@ pub struct GraspTask {
 }
 
 impl GraspTask {
-    /// Desired end-effector position and velocity (T, SI) at `t`.
-    pub fn reference(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+    /// Desired end-effector position and velocity (T, SI) at `t`, with the base at `base`:
+    /// its pose (origin `r_bt_t`, m, T; attitude `q_tb`) and velocity `v_b` (m/s) and
+    /// `omega_b` (rad/s), base axes, relative to T.
+    pub fn reference(&self, t: f64, base: (&Pose, &Vector3<f64>, &Vector3<f64>)) -> (Vector3<f64>, Vector3<f64>) {
+        let (pose, v_b, omega_b) = base;
+        let (x0, x0_dot) = match self.approach_from {
+            ApproachStart::Fixed(x) => (x, Vector3::zeros()),
+            ApproachStart::OnBase(r_b) => (pose.r_bt_t + pose.q_tb * r_b, pose.q_tb * (v_b + omega_b.cross(&r_b))),
+        };
         let g = self.target.grasp_point(t);
         let (s, sd, _) = min_jerk(t, self.approach_start, self.approach_end);
-        (
-            self.approach_from_t * (1.0 - s) + g.position_t * s,
-            (g.position_t - self.approach_from_t) * sd + g.velocity_t * s,
-        )
+        (x0 * (1.0 - s) + g.position_t * s, (g.position_t - x0) * sd + x0_dot * (1.0 - s) + g.velocity_t * s)
     }
 }
 
@@ -343,7 +358,8 @@ impl Controller {
                 }
             }
             ArmTask::Grasp(task) => {
-                let (x_d, x_d_dot) = task.reference(t);
+                let base_pose = Pose { r_bt_t: base.translation, q_tb };
+                let (x_d, x_d_dot) = task.reference(t, (&base_pose, &v_b, &w_b));
                 let columns = match self.mode {
                     Mode::FreeFloating => IkColumns::JointsFreeFloating,
                     Mode::FreeFlying(_) => IkColumns::Joints,

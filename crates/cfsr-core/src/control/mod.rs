@@ -9,7 +9,7 @@ mod target_motion;
 mod trajectory;
 
 pub use controller::{
-    joint_angle, ArmTask, ControlOutput, Controller, Gains, GraspTask, Limits, Mode, OperationMode, Pd,
+    joint_angle, ApproachStart, ArmTask, ControlOutput, Controller, Gains, GraspTask, Limits, Mode, OperationMode, Pd,
 };
 pub use detumble::{Detumble, LoadLimit};
 pub use ik::{resolved_rates, IkColumns, IkWeights};
