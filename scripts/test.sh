@@ -69,6 +69,9 @@ step "python venv (.venv) with the reference tools: pin (Pinocchio), example-rob
 if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet -r tests/requirements.txt
+# Basilisk (the reaction wheels' reference) pins packages the tools above need newer.
+if [ ! -x .venv-bsk/bin/python ]; then python3 -m venv .venv-bsk; fi
+.venv-bsk/bin/python -m pip install --quiet -r tests/requirements-basilisk.txt
 
 step "module structure: no module of any crate depends on itself through other modules"
 .venv/bin/python tests/repo/check_module_cycles.py

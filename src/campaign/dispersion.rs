@@ -79,30 +79,56 @@ pub struct Dispersion {
     shape: Shape,
 }
 
-/// The descriptor of a scenario key: exact, or `robot.bodies.<name>.LEAF`.
+/// The descriptor of a scenario key: exact, `robot.bodies.<name>.LEAF`, or an entry of an
+/// array of tables, `LIST[k].LEAF` (as `LIST[].LEAF`).
 fn field_kind(key: &str) -> Option<Kind> {
     let pattern = match key.strip_prefix("robot.bodies.").and_then(|rest| rest.split_once('.')) {
         Some((_, leaf)) => format!("robot.bodies.<name>.{leaf}"),
-        None => key.to_owned(),
+        None => key
+            .split('.')
+            .map(|part| split_index(part).map_or(part.to_owned(), |(name, _)| format!("{name}[]")))
+            .collect::<Vec<_>>()
+            .join("."),
     };
     FIELDS.iter().find(|f| f.key == pattern).map(|f| f.kind)
 }
 
-/// The value at dotted `key` in `table`, if present.
-pub(super) fn lookup<'t>(table: &'t Table, key: &str) -> Option<&'t Value> {
-    let mut parts = key.split('.');
-    let mut v = table.get(parts.next()?)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
-    }
-    Some(v)
+/// `("name", k)` of a path segment `name[k]`.
+fn split_index(part: &str) -> Option<(&str, usize)> {
+    let (name, rest) = part.split_once('[')?;
+    Some((name, rest.strip_suffix(']')?.parse().ok()?))
 }
 
-/// Sets dotted `key` in `table` to `value`, creating the tables on the way.
+/// The value at dotted `key` in `table`, if present (`name[k]` segments index arrays of
+/// tables).
+pub(super) fn lookup<'t>(table: &'t Table, key: &str) -> Option<&'t Value> {
+    let mut v: Option<&Value> = None;
+    for part in key.split('.') {
+        let t = match v {
+            None => table,
+            Some(value) => value.as_table()?,
+        };
+        v = Some(match split_index(part) {
+            Some((name, k)) => t.get(name)?.as_array()?.get(k)?,
+            None => t.get(part)?,
+        });
+    }
+    v
+}
+
+/// Sets dotted `key` in `table` to `value`, creating the tables on the way (a `name[k]`
+/// segment enters entry `k` of an array of tables, which must exist: [`Dispersion::resolve`]
+/// checks it in the nominal scenario).
 pub(super) fn set(table: &mut Table, key: &str, value: Value) {
     let parts: Vec<&str> = key.split('.').collect();
     let mut t = table;
     for p in &parts[..parts.len() - 1] {
+        if let Some((name, k)) = split_index(p) {
+            let Some(entry) = t.get_mut(name).and_then(Value::as_array_mut).and_then(|a| a.get_mut(k)) else { return };
+            let Value::Table(inner) = entry else { return };
+            t = inner;
+            continue;
+        }
         let entry = t.entry(p.to_string()).or_insert_with(|| Value::Table(Table::new()));
         if !entry.is_table() {
             *entry = Value::Table(Table::new());
@@ -132,6 +158,9 @@ impl Dispersion {
         let key_key = format!("{}.key", d.prefix);
         let key_value = Value::String(d.key.clone());
         let numeric = "a numeric key or array of the scenario (see docs/scenario.md)";
+        if d.key.contains('[') && lookup(nominal, &d.key).is_none() {
+            return Err(bad(&key_key, &key_value, "a key of an entry the scenario has (`LIST[k].KEY`, k from 0)"));
+        }
         let shape = match field_kind(&d.key) {
             Some(Kind::Real { .. }) => Shape::Scalar,
             Some(Kind::Vector { len, .. }) => Shape::Array(len),

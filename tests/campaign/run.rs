@@ -129,3 +129,46 @@ fn cli_writes_rows_in_run_order_and_resume_keeps_them() {
     let again: Vec<Vec<Value>> = read_parquet(&out.join("runs.parquet")).unwrap().map(Result::unwrap).collect();
     assert_eq!(bits(&again), bits(&rows), "resume keeps the rows (wall_s included: nothing was rerun)");
 }
+
+#[test]
+fn actuator_keys_of_arrays_of_tables_are_dispersed() {
+    // `LIST[k].KEY` addresses entry k of an array of tables: a thruster's thrust and
+    // misalignment, a wheel's inertia (docs/campaigns.md#dispersions).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = |key: &str| {
+        format!(
+            "[campaign]\nname = \"actuators\"\nscenario = \"examples/scenarios/actuators.toml\"\nruns = 3\nseed = 5\n\n\
+             [campaign.success]\nfinal_ee_error_m = {{ max = 0.01 }}\n\n\
+             [[dispersion]]\nkey = \"{key}\"\ndistribution = \"uniform\"\nlow = 8.0\nhigh = 12.0\n\n\
+             [[dispersion]]\nkey = \"actuators.thruster[2].misalignment\"\ndistribution = \"normal\"\nmean = 0.0\nstd = 0.01\n\n\
+             [[dispersion]]\nkey = \"actuators.reaction_wheel[1].inertia\"\ndistribution = \"uniform\"\nlow = 0.04\nhigh = 0.06\n"
+        )
+    };
+    let c = Campaign::from_toml_str(&text("actuators.thruster[0].max_thrust"), root).unwrap();
+    assert_eq!(
+        c.dispersed_columns(),
+        [
+            "actuators.thruster[0].max_thrust",
+            "actuators.thruster[2].misalignment[0]",
+            "actuators.thruster[2].misalignment[1]",
+            "actuators.thruster[2].misalignment[2]",
+            "actuators.reaction_wheel[1].inertia",
+        ]
+    );
+    for i in 0..c.runs() {
+        let drawn = c.sample(i);
+        let s = cfsr::mission::Scenario::from_toml(&c.materialize(i).unwrap(), Some(root)).unwrap();
+        let (t0, t2, w1) = (&s.actuators.thruster[0], &s.actuators.thruster[2], &s.actuators.reaction_wheel[1]);
+        assert_eq!(t0.max_thrust, drawn[0]);
+        assert_eq!(t2.misalignment.to_vec(), drawn[1..4].to_vec());
+        assert_eq!(w1.inertia, drawn[4]);
+        assert!((8.0..12.0).contains(&t0.max_thrust) && drawn[1..4].iter().any(|x| *x != 0.0));
+        // The other entries keep their nominal values.
+        assert_eq!((s.actuators.thruster[1].max_thrust, s.actuators.reaction_wheel[0].inertia), (10.0, 0.05));
+    }
+    let row = c.run_one(0, &|| false).unwrap();
+    assert!(row.success, "{:?}", row.status);
+    // An entry the scenario does not have is refused, naming the dispersion's key.
+    let e = Campaign::from_toml_str(&text("actuators.thruster[12].max_thrust"), root).unwrap_err();
+    assert!(e.to_string().contains("dispersion[0].key"), "{e}");
+}

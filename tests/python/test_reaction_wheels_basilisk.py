@@ -3,7 +3,9 @@
 A rigid hub with four balanced wheels in a pyramid, in free space, from an initial tumble and
 initial wheel speeds, under the same piecewise-constant motor torques (held over each 0.1 s
 step): Basilisk's ``spacecraft`` with a ``reactionWheelStateEffector`` (``BalancedWheels``,
-integrated by its RK4) against cfsr's ``Robot.with_reaction_wheels`` in ``Simulator`` (RK4).
+integrated by its RK4; tests/python/basilisk_wheels.py, run in Basilisk's own venv
+``.venv-bsk`` or ``$CFSR_BSK_PYTHON``) against cfsr's ``Robot.with_reaction_wheels`` in
+``Simulator`` (RK4).
 
 With ``BalancedWheels`` Basilisk's hub inertia plays the part of cfsr's locked-rotor base
 inertia: the wheels' spin inertia enters through their states only (a single wheel spinning up
@@ -13,30 +15,32 @@ and the wheel speeds agree to rounding, the attitude (Basilisk's MRPs, cfsr's qu
 RK4's truncation error.
 """
 
+import json
 import math
+import os
+import pathlib
+import subprocess
 
 import numpy as np
-from Basilisk.architecture import messaging
-from Basilisk.simulation import reactionWheelStateEffector, spacecraft
-from Basilisk.utilities import RigidBodyKinematics as rbk
-from Basilisk.utilities import SimulationBaseClass, macros, simIncludeRW
 
 import cfsr
 
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 DT = 0.1
 STEPS = 300
 HUB_MASS = 300.0
-HUB_INERTIA = np.diag([40.0, 45.0, 50.0])
+HUB_INERTIA = [[40.0, 0.0, 0.0], [0.0, 45.0, 0.0], [0.0, 0.0, 50.0]]
 JS = 0.15
 MAX_TORQUE = 0.2
 MAX_SPEED_RPM = 6000.0
 OMEGA0_B = [0.01, -0.02, 0.015]
 WHEEL_SPEEDS0_RPM = [100.0, -50.0, 30.0, 0.0]
+RPM = 2.0 * math.pi / 60.0
 
 
 def pyramid():
     s, c = 1.0 / math.sqrt(3.0), math.sqrt(2.0 / 3.0)
-    return [np.array([c * math.cos(a), c * math.sin(a), s]) for a in np.radians([0.0, 90.0, 180.0, 270.0])]
+    return [[c * math.cos(a), c * math.sin(a), s] for a in np.radians([0.0, 90.0, 180.0, 270.0])]
 
 
 def command(k):
@@ -46,61 +50,38 @@ def command(k):
 
 
 def fly_basilisk():
-    sim = SimulationBaseClass.SimBaseClass()
-    process = sim.CreateNewProcess("process")
-    process.addTask(sim.CreateNewTask("task", macros.sec2nano(DT)))
-    sc = spacecraft.Spacecraft()
-    sc.hub.mHub = HUB_MASS
-    sc.hub.r_BcB_B = [[0.0], [0.0], [0.0]]
-    sc.hub.IHubPntBc_B = HUB_INERTIA.tolist()
-    sc.hub.omega_BN_BInit = [[w] for w in OMEGA0_B]
-    factory = simIncludeRW.rwFactory()
-    wheels = []
-    for axis, speed in zip(pyramid(), WHEEL_SPEEDS0_RPM):
-        wheels.append(
-            factory.create(
-                "custom",
-                axis.tolist(),
-                Omega=speed,
-                Omega_max=MAX_SPEED_RPM,
-                Js=JS,
-                u_max=MAX_TORQUE,
-                rWB_B=[0.0, 0.0, 0.0],
-                RWModel=messaging.BalancedWheels,
-            )
-        )
-    effector = reactionWheelStateEffector.ReactionWheelStateEffector()
-    factory.addToSpacecraft("wheels", effector, sc)
-    payload = messaging.ArrayMotorTorqueMsgPayload()
-    payload.motorTorque = command(0) + [0.0] * (messaging.MAX_EFF_CNT - 4)
-    message = messaging.ArrayMotorTorqueMsg().write(payload)
-    effector.rwMotorCmdInMsg.subscribeTo(message)
-    sim.AddModelToTask("task", effector, 2)
-    sim.AddModelToTask("task", sc, 1)
-    state = sc.scStateOutMsg.recorder()
-    speeds = effector.rwSpeedOutMsg.recorder()
-    sim.AddModelToTask("task", state)
-    sim.AddModelToTask("task", speeds)
-    sim.InitializeSimulation()
-    for k in range(STEPS):
-        payload.motorTorque = command(k) + [0.0] * (messaging.MAX_EFF_CNT - 4)
-        message.write(payload)
-        sim.ConfigureStopTime(macros.sec2nano((k + 1) * DT))
-        sim.ExecuteSimulation()
-    assert all(w.Js == JS for w in wheels)
-    return np.array(state.omega_BN_B), np.array(state.sigma_BN), np.array(speeds.wheelSpeeds)[:, :4]
+    python = os.environ.get("CFSR_BSK_PYTHON", str(ROOT / ".venv-bsk" / "bin" / "python"))
+    case = {
+        "dt": DT,
+        "hub_mass": HUB_MASS,
+        "hub_inertia": HUB_INERTIA,
+        "omega0_b": OMEGA0_B,
+        "wheels": [
+            {"axis": a, "js": JS, "speed0_rpm": s, "max_torque": MAX_TORQUE, "max_speed_rpm": MAX_SPEED_RPM}
+            for a, s in zip(pyramid(), WHEEL_SPEEDS0_RPM)
+        ],
+        "commands": [command(k) for k in range(STEPS)],
+    }
+    script = ROOT / "tests" / "python" / "basilisk_wheels.py"
+    done = subprocess.run([python, str(script)], input=json.dumps(case), capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    return np.array(out["omega_BN_B"]), np.array(out["sigma_BN"]), np.array(out["wheel_speeds"])
+
+
+def mrp_to_quaternion_wxyz(s):
+    """Basilisk's MRP sigma_BN → the Euler parameters [w, x, y, z] (Schaub & Junkins)."""
+    s = np.asarray(s)
+    n2 = float(s @ s)
+    return np.concatenate([[(1.0 - n2) / (1.0 + n2)], 2.0 * s / (1.0 + n2)])
 
 
 def cfsr_robot():
-    mass = HUB_MASS
-    i = HUB_INERTIA.tolist()
-    urdf = f"""<robot name="hub"><link name="hub"><inertial><origin xyz="0 0 0"/><mass value="{mass!r}"/>
+    i = HUB_INERTIA
+    urdf = f"""<robot name="hub"><link name="hub"><inertial><origin xyz="0 0 0"/><mass value="{HUB_MASS!r}"/>
       <inertia ixx="{i[0][0]!r}" ixy="{i[0][1]!r}" ixz="{i[0][2]!r}" iyy="{i[1][1]!r}" iyz="{i[1][2]!r}" izz="{i[2][2]!r}"/>
       </inertial></link></robot>"""
-    wheels = [
-        {"axis": axis.tolist(), "inertia": JS, "max_torque": MAX_TORQUE, "max_speed": MAX_SPEED_RPM * 2 * math.pi / 60}
-        for axis in pyramid()
-    ]
+    wheels = [{"axis": a, "inertia": JS, "max_torque": MAX_TORQUE, "max_speed": MAX_SPEED_RPM * RPM} for a in pyramid()]
     return cfsr.Robot.from_urdf_string(urdf).with_reaction_wheels(wheels)
 
 
@@ -110,7 +91,7 @@ def fly_cfsr(robot):
     q0[6] = 1.0
     v0 = np.zeros(robot.nv)
     v0[3:6] = OMEGA0_B
-    v0[6:] = np.array(WHEEL_SPEEDS0_RPM) * 2 * math.pi / 60
+    v0[6:] = np.array(WHEEL_SPEEDS0_RPM) * RPM
     sim.reset(q0, v0)
     omega, quaternion, speeds = [], [], []
     for k in range(STEPS):
@@ -125,18 +106,15 @@ def fly_cfsr(robot):
 
 def test_wheels_on_a_rigid_hub_match_basilisk():
     omega_bsk, sigma_bsk, speeds_bsk = fly_basilisk()
-    robot = cfsr_robot()
-    omega, quaternion, speeds = fly_cfsr(robot)
-    # Basilisk records the initial state too: its samples k + 1 are cfsr's after step k.
-    omega_bsk, sigma_bsk, speeds_bsk = omega_bsk[1:], sigma_bsk[1:], speeds_bsk[1:]
-    assert omega_bsk.shape == omega.shape
+    omega, quaternion, speeds = fly_cfsr(cfsr_robot())
+    assert omega_bsk.shape == omega.shape and speeds_bsk.shape == speeds.shape
     d_omega = np.abs(omega - omega_bsk).max()
     d_speed = np.abs(speeds - speeds_bsk).max()
-    # Attitude: the rotation between Basilisk's MRP sigma_BN and cfsr's quaternion (x, y, z, w),
+    # Attitude: the rotation between Basilisk's attitude and cfsr's quaternion (x, y, z, w),
     # 2 |vec(q_bsk* ⊗ q)|, accurate for small angles.
     angle = 0.0
     for s, q in zip(sigma_bsk, quaternion):
-        w0, x0, y0, z0 = rbk.MRP2EP(s)  # [w, x, y, z], body relative to inertial
+        w0, x0, y0, z0 = mrp_to_quaternion_wxyz(s)
         x1, y1, z1, w1 = q
         relative = np.array(
             [
