@@ -243,15 +243,20 @@ def test_mode_switch_changes_the_motion(page):
 
 def test_mode_switches_live_while_running(page):
     """Selecting free-floating during the approach switches the running controller at the
-    next step: the base wrench drops to zero and the base coasts on."""
+    next step: the base wrench hands over to zero over the scenario's `mode.handover_time_s`
+    (5 s, docs/missions.md#handovers), smaller on the way, and the base coasts on."""
     run_until(page, 2.0)
     before = snapshot(page)
     assert before["mode"] == "controlled_floating" and before["running"]
-    assert max(abs(f) for f in before["tau"][:6]) > 0, "the approach needs thrust"
+    largest = lambda tau: max(abs(f) for f in tau[:6])  # noqa: E731
+    assert largest(before["tau"]) > 0, "the approach needs thrust"
     select_mode(page, "free_floating")
-    run_until(page, before["t"] + 1.0)
+    run_until(page, before["t"] + 4.0)
+    during = snapshot(page)
+    assert during["mode"] == "free_floating" and during["running"]
+    assert 0 < largest(during["tau"]) < largest(before["tau"]), (before["tau"][:6], during["tau"][:6])
+    run_until(page, before["t"] + 5.5)
     after = snapshot(page)
-    assert after["mode"] == "free_floating" and after["running"]
     assert all(f == 0 for f in after["tau"][:6]), after["tau"][:6]
     assert after["v"][:3] != [0, 0, 0], "the base coasts with the velocity it had"
 
